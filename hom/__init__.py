@@ -1,0 +1,1 @@
+"""hom: two walking droplets launched at each other, on NVIDIA Warp."""

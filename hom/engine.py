@@ -1,0 +1,332 @@
+"""Ensemble stepping on Warp: the solver class that owns the arrays, and :func:`simulate`.
+
+Units: lengths in 1/k_F, time in T_F * M_e, velocities in 1/(k_F T_F M_e).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import threading
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import asdict, dataclass
+
+import numpy as np
+import warp as wp
+import xarray as xr
+
+from hom.errors import ParameterError
+from hom.params import ModelParams
+from hom.quadrature import HistoryPlan, auto_tiers, history_plan
+
+DEFAULT_DT = 1.0 / 64.0
+#: History quadrature: "auto" (tiers from the tolerance) or "brute" (every step).
+DEFAULT_TIERS = "auto"
+#: Target relative error of the tiered history sum against the brute-force sum.
+DEFAULT_TOL = 1e-7
+#: History window [T_F M_e]; exp(-20) ~ 2e-9 of the force is cut (model.md section 4).
+DEFAULT_HISTORY = 20.0
+#: A trajectory faster than this many free speeds (or NaN) is marked diverged and frozen.
+SPEED_LIMIT_FACTOR = 20.0
+
+_INIT_LOCK = threading.Lock()
+_LOADED: set[str] = set()
+
+
+def init_warp(device: str = "cpu") -> None:
+    """Initialise Warp and compile the walker kernels once, in the calling (main) thread."""
+    from kernels import walker
+
+    with _INIT_LOCK:
+        if device in _LOADED:
+            return
+        wp.config.quiet = True
+        cache = os.environ.get("HOM_KERNEL_CACHE")
+        if cache:  # CI gives a versioned path; it must be set before the first wp.init()
+            wp.config.kernel_cache_dir = cache
+        wp.init()
+        try:
+            wp.get_device(device)
+        except Exception:
+            raise ParameterError(f"device = {device!r} is not available here; allowed: "
+                                 + ", ".join(str(d) for d in wp.get_devices())) from None
+        wp.load_module(walker, device=device)
+        _LOADED.add(device)
+
+
+@dataclass(frozen=True)
+class Numerics:
+    """Integration settings.
+
+    dt: time step [T_F M_e]. history: memory window W [T_F M_e].
+    tiers: "auto" (coarser grids for older lags, chosen by ``tol``), "brute" (every step), or an
+    explicit tuple of (start z [T_F M_e], stride [steps]). tol: target relative force error of
+    "auto" against "brute".
+    """
+
+    dt: float = DEFAULT_DT
+    history: float = DEFAULT_HISTORY
+    tiers: str | tuple = DEFAULT_TIERS
+    tol: float = DEFAULT_TOL
+
+    def __post_init__(self):
+        if not (math.isfinite(self.dt) and 0 < self.dt <= 0.5):
+            raise ParameterError(f"dt = {self.dt!r} is out of range; allowed (0, 0.5]")
+        if not (math.isfinite(self.history) and 1.0 <= self.history <= 100.0):
+            raise ParameterError(f"history = {self.history!r} is out of range; allowed [1, 100]")
+        if not (isinstance(self.tiers, (tuple, list)) or self.tiers in ("auto", "brute")):
+            raise ParameterError(f"tiers = {self.tiers!r} is not allowed; allowed: auto, brute, or (z, stride) pairs")
+        if not (math.isfinite(self.tol) and 1e-14 <= self.tol <= 1e-2):
+            raise ParameterError(f"tol = {self.tol!r} is out of range; allowed [1e-14, 1e-2]")
+
+    def plan(self, params: ModelParams) -> HistoryPlan:
+        tiers = self.tiers
+        if tiers == "auto":
+            tiers = auto_tiers(dt=self.dt, window=self.history, speed=max(params.speed, 0.5), tol=self.tol)
+        try:
+            return history_plan(dt=self.dt, window=self.history, memory=params.memory, tiers=tiers)
+        except ValueError as exc:
+            raise ParameterError(f"tiers: {exc}") from None
+
+    def as_dict(self) -> dict:
+        d = asdict(self)
+        d["tiers"] = self.tiers if isinstance(self.tiers, str) else [list(t) for t in self.tiers]
+        return d
+
+
+class Ensemble:
+    """A batch of independent trajectories of n droplets on one Warp device.
+
+    positions, velocities: [trajectory, droplet, 2]; the past is a straight line at the initial
+    velocity. ``split_flip`` [trajectory, droplet] (0/1) enables the ad hoc beam splitter with
+    ``split_halfwidth`` > 0 [1/k_F]. Step with :meth:`advance`; read with :meth:`state`.
+    """
+
+    def __init__(
+        self,
+        params: ModelParams,
+        positions: np.ndarray,
+        velocities: np.ndarray,
+        *,
+        numerics: Numerics = Numerics(),
+        device: str = "cpu",
+        split_flip: np.ndarray | None = None,
+        split_halfwidth: float = 0.0,
+    ):
+        from kernels import walker
+
+        init_warp(device)
+        positions = np.ascontiguousarray(positions, dtype=np.float64)
+        velocities = np.ascontiguousarray(velocities, dtype=np.float64)
+        if positions.ndim != 3 or positions.shape[2] != 2 or positions.shape[1] < 1:
+            raise ParameterError(f"positions must have shape [trajectory, droplet>=1, 2], got {positions.shape}")
+        if velocities.shape != positions.shape:
+            raise ParameterError(f"velocities shape {velocities.shape} must equal positions shape {positions.shape}")
+        self.params = params
+        self.numerics = numerics
+        self.device = device
+        self.plan = numerics.plan(params)
+        n_traj, n_drop, _ = positions.shape
+        self.n_traj, self.n_drop = n_traj, n_drop
+        cap = self.plan.capacity
+        self.step = cap  # absolute step index of t = 0 (keeps ring indices non-negative)
+        self.step0 = cap
+        self._kernel = walker.advance_heun
+        dev = device
+        self.pos = wp.array(positions, dtype=wp.vec2d, device=dev)
+        self.vel = wp.array(velocities, dtype=wp.vec2d, device=dev)
+        self.hist = wp.zeros((n_traj, n_drop, cap), dtype=wp.vec2d, device=dev)
+        self.force0 = wp.zeros((n_traj, n_drop), dtype=wp.vec2d, device=dev)
+        self.pos_pred = wp.zeros_like(self.force0)
+        self.vel_pred = wp.zeros_like(self.force0)
+        self.status = wp.zeros(n_traj, dtype=int, device=dev)
+        flips = np.zeros((n_traj, n_drop), dtype=np.int32) if split_flip is None else split_flip
+        self.split_flip = wp.array(np.asarray(flips, dtype=np.int32), dtype=int, device=dev)
+        self.split_done = wp.zeros((n_traj, n_drop), dtype=int, device=dev)
+        self.split_halfwidth = float(split_halfwidth)
+        p = self.plan
+        self._tier_start = wp.array(p.tier_start, dtype=int, device=dev)
+        self._tier_stride = wp.array(p.tier_stride, dtype=int, device=dev)
+        self._corr = wp.array(p.corr, dtype=wp.float64, device=dev)
+        self._inv_zeps = wp.array(p.inv_zeps, dtype=wp.float64, device=dev)
+        speed = params.speed if params.walks else 1.0
+        self.speed_limit = SPEED_LIMIT_FACTOR * max(speed, 1.0)
+        wp.launch(walker.fill_straight_history, dim=(n_traj, n_drop, cap),
+                  inputs=[self.pos, self.vel, numerics.dt, self.hist], device=dev)
+
+    @property
+    def time(self) -> float:
+        """Time since the start [T_F M_e]."""
+        return (self.step - self.step0) * self.numerics.dt
+
+    def advance(self, n_steps: int) -> None:
+        """Advance every trajectory by n_steps time steps (one kernel launch)."""
+        if n_steps <= 0:
+            return
+        p, prm = self.plan, self.params
+        wp.launch(
+            self._kernel,
+            dim=self.n_traj,
+            inputs=[
+                self.pos, self.vel, self.hist, self.force0, self.pos_pred, self.vel_pred,
+                self.status, self.split_flip, self.split_done,
+                self.step, n_steps, self.numerics.dt, prm.kappa, prm.beta, prm.alpha_hat,
+                self._tier_start, self._tier_stride, p.n_last, self._corr, self._inv_zeps, self.speed_limit, self.split_halfwidth,
+            ],
+            device=self.device,
+        )
+        self.step += n_steps
+
+    def state(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(positions, velocities [trajectory, droplet, 2], status [trajectory]) as numpy."""
+        return self.pos.numpy(), self.vel.numpy(), self.status.numpy()
+
+    @property
+    def memory_bytes_per_trajectory(self) -> int:
+        """Device memory per trajectory: the history ring dominates (16 bytes per droplet-step)."""
+        return 16 * self.n_drop * (self.plan.capacity + 6) + 4 * (1 + 2 * self.n_drop)
+
+
+def record_schedule(t_end: float, dt: float, record_every: float, record_from: float = 0.0):
+    """Steps between records: list of (n_steps, time after them). The first record is t = 0."""
+    n_total = int(round(t_end / dt))
+    if not math.isclose(n_total * dt, t_end, rel_tol=0, abs_tol=1e-9 * max(1.0, t_end)):
+        raise ParameterError(f"t_end = {t_end} must be a multiple of dt = {dt}")
+    every = max(1, int(round(record_every / dt)))
+    first = int(math.ceil(record_from / dt - 1e-9))
+    marks = sorted({n for n in range(0, n_total + 1, every) if n >= first} | {n_total})
+    return n_total, marks
+
+
+def _run_shard(params, positions, velocities, numerics, device, marks, split_flip, split_halfwidth):
+    ens = Ensemble(params, positions, velocities, numerics=numerics, device=device,
+                   split_flip=split_flip, split_halfwidth=split_halfwidth)
+    n_rec = len(marks)
+    pos_rec = np.empty((positions.shape[0], positions.shape[1], n_rec, 2))
+    vel_rec = np.empty_like(pos_rec)
+    done = 0
+    for k, mark in enumerate(marks):
+        ens.advance(mark - done)
+        done = mark
+        pos, vel, status = ens.state()
+        pos_rec[:, :, k], vel_rec[:, :, k] = pos, vel
+    return pos_rec, vel_rec, status
+
+
+def default_threads() -> int:
+    return max(1, os.cpu_count() or 1)
+
+
+def run_batch(
+    params: ModelParams,
+    positions: np.ndarray,
+    velocities: np.ndarray,
+    *,
+    t_end: float,
+    numerics: Numerics = Numerics(),
+    marks: list[int] | None = None,
+    device: str = "cpu",
+    threads: int | None = None,
+    split_flip: np.ndarray | None = None,
+    split_halfwidth: float = 0.0,
+):
+    """Integrate a batch; return positions, velocities [trajectory, droplet, record, 2], status.
+
+    On the CPU the batch is split into ``threads`` contiguous shards stepped concurrently (Warp
+    releases the GIL during a CPU launch). Shards share nothing, so the result is bit-identical
+    for any thread count.
+    """
+    init_warp(device)
+    positions = np.asarray(positions, dtype=np.float64)
+    n_traj = positions.shape[0]
+    if marks is None:
+        _, marks = record_schedule(t_end, numerics.dt, t_end)
+    if threads is None:
+        threads = default_threads() if device == "cpu" else 1
+    if threads < 1:
+        raise ParameterError(f"threads = {threads} is out of range; allowed >= 1")
+    threads = min(threads, n_traj)
+    bounds = np.linspace(0, n_traj, threads + 1).astype(int)
+    flips = np.zeros(positions.shape[:2], dtype=np.int32) if split_flip is None else np.asarray(split_flip)
+
+    def shard(k):
+        a, b = bounds[k], bounds[k + 1]
+        return _run_shard(params, positions[a:b], np.asarray(velocities)[a:b], numerics, device,
+                          marks, flips[a:b], split_halfwidth)
+
+    if threads == 1:
+        parts = [shard(0)]
+    else:
+        with ThreadPoolExecutor(max_workers=threads) as pool:
+            parts = list(pool.map(shard, range(threads)))
+    pos = np.concatenate([p[0] for p in parts])
+    vel = np.concatenate([p[1] for p in parts])
+    status = np.concatenate([p[2] for p in parts])
+    return pos, vel, status
+
+
+def simulate(
+    params: ModelParams,
+    positions,
+    velocities,
+    *,
+    t_end: float,
+    dt: float = DEFAULT_DT,
+    history: float = DEFAULT_HISTORY,
+    tiers=DEFAULT_TIERS,
+    tol: float = DEFAULT_TOL,
+    record_every: float | None = None,
+    device: str = "cpu",
+    threads: int | None = None,
+    split_flip=None,
+    split_halfwidth: float = 0.0,
+) -> xr.Dataset:
+    """Integrate trajectories of any number of droplets and return them as a Dataset.
+
+    positions, velocities: [trajectory, droplet, 2] in 1/k_F and 1/(k_F T_F M_e); the droplets
+    are already walking (straight past at the initial velocity). Returns ``x``, ``y``, ``vx``,
+    ``vy`` with dims (trajectory, droplet, time) and a ``status`` per trajectory (0 ok,
+    1 diverged); the parameters and numerics are attributes.
+    """
+    numerics = Numerics(dt=dt, history=history, tiers=tiers, tol=tol)
+    positions = np.asarray(positions, dtype=np.float64)
+    velocities = np.asarray(velocities, dtype=np.float64)
+    if positions.ndim == 2:
+        positions, velocities = positions[None], velocities[None]
+    if not np.all(np.isfinite(positions)) or not np.all(np.isfinite(velocities)):
+        raise ParameterError("positions and velocities must be finite")
+    if not (math.isfinite(t_end) and t_end > 0):
+        raise ParameterError(f"t_end = {t_end!r} is out of range; allowed > 0")
+    _, marks = record_schedule(t_end, dt, record_every or t_end)
+    pos, vel, status = run_batch(params, positions, velocities, t_end=t_end, numerics=numerics,
+                                 marks=marks, device=device, threads=threads,
+                                 split_flip=split_flip, split_halfwidth=split_halfwidth)
+    return trajectories_dataset(pos, vel, status, np.array(marks) * dt, params, numerics)
+
+
+def trajectories_dataset(pos, vel, status, times, params: ModelParams, numerics: Numerics) -> xr.Dataset:
+    dims = ("trajectory", "droplet", "time")
+    length = {"units": "1/k_F", "long_name": ""}
+    speed = {"units": "1/(k_F T_F M_e)", "long_name": ""}
+    ds = xr.Dataset(
+        {
+            "x": (dims, pos[..., 0], {**length, "long_name": "droplet x position"}),
+            "y": (dims, pos[..., 1], {**length, "long_name": "droplet y position"}),
+            "vx": (dims, vel[..., 0], {**speed, "long_name": "droplet x velocity"}),
+            "vy": (dims, vel[..., 1], {**speed, "long_name": "droplet y velocity"}),
+            "status": ("trajectory", status.astype(np.int8), {
+                "units": "1", "long_name": "integration status",
+                "flag_values": np.array([0, 1], dtype=np.int8), "flag_meanings": "ok diverged"}),
+        },
+        coords={
+            "trajectory": ("trajectory", np.arange(pos.shape[0]), {"units": "1", "long_name": "trajectory index"}),
+            "droplet": ("droplet", np.arange(pos.shape[1]), {"units": "1", "long_name": "droplet index"}),
+            "time": ("time", np.asarray(times, dtype=float), {"units": "T_F M_e", "long_name": "time"}),
+        },
+        attrs={
+            **{k: float(v) for k, v in params.as_dict().items()},
+            "speed": float(params.speed),
+            **{f"numerics_{k}": v for k, v in numerics.as_dict().items()},
+        },
+    )
+    return ds

@@ -1,0 +1,17 @@
+"""Errors a user can cause. The CLI prints them as one line and exits with status 2."""
+
+
+class HomError(Exception):
+    """Base of every user-facing error: the message is one line naming the field and range."""
+
+
+class ParameterError(HomError, ValueError):
+    """An impossible or out-of-range parameter."""
+
+
+class ConfigError(HomError, ValueError):
+    """A config file that cannot be read, parsed or validated."""
+
+
+class DatasetError(HomError, ValueError):
+    """A netCDF file that is unreadable, corrupt or not a hom sweep."""

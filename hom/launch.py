@@ -1,0 +1,78 @@
+"""The paper's HOM launch geometry (model.md section 4).
+
+Droplet 1 starts at distance r1 from the origin, droplet 2 at r2 = r1 - tau, both below the
+x-axis on lines at +-angle/2 to the y-axis, walking at the free speed V straight at the origin.
+Each start point is jittered uniformly in a disk of diameter d_hat * lambda_F = 2 pi d_hat.
+Lengths in 1/k_F. The jitter of a realisation depends only on (seed, global realisation index),
+so any split of a sweep into chunks draws the same numbers.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from hom.errors import ParameterError
+
+R1 = 100.0  # distance of droplet 1 from the origin [1/k_F] (the paper's 100/2pi lambda_F)
+TWO_PI = 2.0 * math.pi
+
+
+def nominal_launch(tau: float, speed: float, *, r1: float = R1, angle_deg: float = 90.0):
+    """Positions and velocities [droplet, 2] without jitter for path difference tau [1/k_F]."""
+    if not (0.0 <= tau < r1):
+        raise ParameterError(f"tau = {tau:g} is out of range; allowed [0, r1 = {r1:g})")
+    if not (0.0 < angle_deg < 180.0):
+        raise ParameterError(f"angle_deg = {angle_deg:g} is out of range; allowed (0, 180)")
+    half = math.radians(angle_deg) / 2.0
+    # unit vectors from the origin to each start point
+    u1 = np.array([-math.sin(half), -math.cos(half)])
+    u2 = np.array([math.sin(half), -math.cos(half)])
+    pos = np.stack([r1 * u1, (r1 - tau) * u2])
+    vel = -speed * np.stack([u1, u2])
+    return pos, vel
+
+
+def disk_jitter(seed: int, index: np.ndarray, n_droplets: int, diameter: float) -> np.ndarray:
+    """Uniform offsets in a disk of the given diameter [1/k_F], shape [len(index), droplet, 2].
+
+    Each realisation has its own generator seeded by (seed, global index): reproducible and
+    independent of chunking.
+    """
+    index = np.atleast_1d(np.asarray(index, dtype=np.int64))
+    out = np.empty((index.size, n_droplets, 2))
+    for k, g in enumerate(index):
+        rng = np.random.default_rng([int(seed), int(g)])
+        u = rng.random((n_droplets, 2))
+        radius = 0.5 * diameter * np.sqrt(u[:, 0])
+        theta = TWO_PI * u[:, 1]
+        out[k, :, 0] = radius * np.cos(theta)
+        out[k, :, 1] = radius * np.sin(theta)
+    return out
+
+
+def hom_launch(
+    tau: float,
+    speed: float,
+    *,
+    d_hat: float,
+    seed: int,
+    realisations: np.ndarray,
+    r1: float = R1,
+    angle_deg: float = 90.0,
+    jitter: bool = True,
+):
+    """Positions and velocities [realisation, droplet, 2] for one tau [1/k_F].
+
+    ``realisations`` are global realisation indices; jitter is drawn per (seed, index, tau-free),
+    so the same index gets the same jitter at every tau (common random numbers across the curve).
+    """
+    pos, vel = nominal_launch(tau, speed, r1=r1, angle_deg=angle_deg)
+    realisations = np.atleast_1d(realisations)
+    n = realisations.size
+    positions = np.broadcast_to(pos, (n, 2, 2)).copy()
+    velocities = np.broadcast_to(vel, (n, 2, 2)).copy()
+    if jitter:
+        positions += disk_jitter(seed, realisations, 2, TWO_PI * d_hat)
+    return positions, velocities

@@ -1,0 +1,331 @@
+"""Model parameters (kappa, beta, alpha_hat, M_e) and their derivation from bath properties.
+
+Units: lengths in 1/k_F (so lambda_F = 2 pi), time in T_F * M_e (model.md section 1).
+The bath-to-model formulas are model.md section 2; every constant is a named default of
+:class:`Bath`, and the two uncertain choices (the A prefactor ``a_A`` and the spatial-damping
+model ``alpha_model``) are explicit settings recorded with every result.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import enum
+import math
+from dataclasses import dataclass, field
+
+from scipy import integrate, optimize, special
+
+from hom.errors import ParameterError
+
+G = 9.81  # gravitational acceleration [m/s^2]
+
+
+class AlphaModel(str, enum.Enum):
+    """How the spatial damping rate alpha is set (model.md section 2, uncertain)."""
+
+    GROWTH_RATE = "growth_rate"  # curvature of the Faraday growth rate near k_F
+    VISCOUS = "viscous"  # alpha = 1 / (4 nu_eff): alpha_hat = (1 - Gamma) / 2
+    NONE = "none"  # alpha = 0: Oza et al. (2013)
+
+
+def _check_finite(name: str, value: float) -> float:
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        raise ParameterError(f"{name} must be a number, got {value!r}") from None
+    if not math.isfinite(value):
+        raise ParameterError(f"{name} must be finite, got {value!r}")
+    return value
+
+
+def _check_range(name: str, value: float, lo: float, hi: float, *, lo_open=True, hi_open=False):
+    value = _check_finite(name, value)
+    below = value <= lo if lo_open else value < lo
+    above = value >= hi if hi_open else value > hi
+    if below or above:
+        lb = "(" if lo_open else "["
+        rb = ")" if hi_open else "]"
+        raise ParameterError(f"{name} = {value:g} is out of range; allowed {lb}{lo:g}, {hi:g}{rb}")
+    return value
+
+
+def free_speed(beta: float, alpha_hat: float = 0.0, memory: float = math.inf) -> float:
+    """Speed V [1/(k_F T_F M_e)] of a straight steady walker, 0.0 if it does not walk.
+
+    alpha_hat = 0: closed form V = sqrt((2 beta - 1 - sqrt(1 + 4 beta)) / 2) (walks for beta > 2).
+    alpha_hat > 0: positive root of V = beta * I(V), model.md section 3, by quadrature.
+    """
+    if alpha_hat == 0.0:
+        if beta <= 2.0:
+            return 0.0
+        return math.sqrt((2.0 * beta - 1.0 - math.sqrt(1.0 + 4.0 * beta)) / 2.0)
+    eps = 1.0 / memory
+
+    def drive(v: float) -> float:  # beta * I(V) / V - 1
+        def integrand(z):
+            decay = math.exp(-alpha_hat * v * v * z * z / (z + eps) - z)
+            return (special.j1(v * z) + 2 * alpha_hat * v * z * special.j0(v * z) / (z + eps)) * decay
+
+        value, _ = integrate.quad(integrand, 0.0, 60.0, limit=400, epsabs=1e-13, epsrel=1e-12)
+        return beta * value / v - 1.0
+
+    lo = 1e-4
+    if drive(lo) <= 0.0:
+        return 0.0
+    hi = max(1.0, math.sqrt(beta)) * 2.0
+    while drive(hi) > 0.0:
+        hi *= 2.0
+    return optimize.brentq(drive, lo, hi, xtol=1e-14, rtol=1e-13)
+
+
+def walking_threshold(alpha_hat: float = 0.0, memory: float = math.inf) -> float:
+    """Smallest beta at which a steady walker exists: 1 / lim_{V->0} I(V)/V.
+
+    For alpha_hat = 0 this is 2. For alpha_hat > 0 the small-V limit of the integrand gives
+    I(V)/V -> int_0^inf (z/2 + 2 alpha_hat z / (z + eps)) e^{-z} dz.
+    """
+    if alpha_hat == 0.0:
+        return 2.0
+    eps = 1.0 / memory
+    # int_0^inf z e^{-z} / (z + eps) dz = 1 - eps e^{eps} E1(eps)
+    tail = 1.0 - eps * math.exp(eps) * special.exp1(eps)
+    return 1.0 / (0.5 + 2.0 * alpha_hat * tail)
+
+
+@dataclass(frozen=True)
+class ModelParams:
+    """The four dimensionless numbers that drive a run (model.md section 1).
+
+    kappa: droplet mass / drag [T_F M_e], > 0.
+    beta: wave-force strength, > 0 (a walker needs beta above :func:`walking_threshold`).
+    alpha_hat: spatial damping of the wave, >= 0.
+    memory: M_e, path memory, > 1 (enters only through eps = 1/M_e when alpha_hat > 0).
+    """
+
+    kappa: float
+    beta: float
+    alpha_hat: float = 0.0
+    memory: float = 10.0
+
+    def __post_init__(self):
+        object.__setattr__(self, "kappa", _check_range("kappa", self.kappa, 0.0, 1e6))
+        object.__setattr__(self, "beta", _check_range("beta", self.beta, 0.0, 1e4))
+        object.__setattr__(
+            self, "alpha_hat", _check_range("alpha_hat", self.alpha_hat, 0.0, 10.0, lo_open=False)
+        )
+        object.__setattr__(self, "memory", _check_range("memory", self.memory, 1.0, 1e6))
+
+    @property
+    def threshold(self) -> float:
+        """Walking threshold in beta for this alpha_hat and memory."""
+        return walking_threshold(self.alpha_hat, self.memory)
+
+    @property
+    def walks(self) -> bool:
+        return self.beta > self.threshold
+
+    @property
+    def speed(self) -> float:
+        """Free walking speed V [1/(k_F T_F M_e)]; 0.0 below the walking threshold."""
+        return _cached_speed(self.beta, self.alpha_hat, self.memory)
+
+    def require_walking(self, where: str = "") -> None:
+        """Raise ParameterError (one line, names beta and the allowed range) if no walker exists."""
+        if not self.walks:
+            at = f" at {where}" if where else ""
+            raise ParameterError(
+                f"beta = {self.beta:.4g}{at} does not give a walker: "
+                f"allowed beta > {self.threshold:.4g} (walking threshold for alpha_hat = "
+                f"{self.alpha_hat:.3g}, memory = {self.memory:.3g})"
+            )
+
+    def as_dict(self) -> dict[str, float]:
+        return dataclasses.asdict(self)
+
+
+_SPEED_CACHE: dict[tuple[float, float, float], float] = {}
+
+
+def _cached_speed(beta: float, alpha_hat: float, memory: float) -> float:
+    key = (beta, alpha_hat, memory)
+    if key not in _SPEED_CACHE:
+        _SPEED_CACHE[key] = free_speed(beta, alpha_hat, memory)
+    return _SPEED_CACHE[key]
+
+
+@dataclass(frozen=True)
+class Bath:
+    """Bath, fluid and forcing constants (SI units) from the paper (model.md section 2)."""
+
+    frequency: float = 80.0  # forcing frequency f [Hz]; T_F = 2 / f
+    density: float = 949.0  # fluid density rho [kg/m^3]
+    viscosity: float = 20e-6  # kinematic viscosity nu [m^2/s] (20 cS); not used by the model
+    surface_tension: float = 20.6e-3  # sigma [N/m]
+    faraday_wavelength: float = 4.75e-3  # lambda_F [m]
+    decay_time: float = 1.0 / 54.9  # T_d [s]
+    air_viscosity: float = 1.84e-5  # mu_air [kg/(m s)]
+    air_density: float = 1.2  # rho_air [kg/m^3]
+    sin_phase: float = 0.2  # sin(Phi), impact phase
+    faraday_threshold_g: float = 4.2  # gamma_F [g]; recorded only, the model uses Gamma = gamma/gamma_F
+
+    @property
+    def faraday_period(self) -> float:
+        return 2.0 / self.frequency
+
+    @property
+    def k_faraday(self) -> float:
+        return 2.0 * math.pi / self.faraday_wavelength
+
+    @property
+    def effective_viscosity(self) -> float:
+        """nu_eff = 1 / (2 T_d k_F^2) [m^2/s]."""
+        return 1.0 / (2.0 * self.decay_time * self.k_faraday**2)
+
+
+@dataclass(frozen=True)
+class BathPoint:
+    """A parameter point from bath inputs: the model parameters and the dimensional steps."""
+
+    params: ModelParams
+    d_hat: float  # droplet diameter / lambda_F
+    diameter_mm: float
+    gamma_ratio: float  # Gamma = gamma / gamma_F
+    drag: float  # dimensionless drag coefficient C
+    a_A: float  # wave-amplitude prefactor (uncertain)
+    alpha_model: AlphaModel
+    mass: float  # m [kg]
+    drag_coefficient: float  # D [kg/s]
+    amplitude: float  # A [m]
+    effective_viscosity: float  # nu_eff [m^2/s]
+    alpha: float  # spatial damping [s/m^2]
+    bath: Bath = field(default_factory=Bath)
+
+    def intermediates(self) -> dict[str, float]:
+        return {
+            "mass": self.mass,
+            "drag_coefficient": self.drag_coefficient,
+            "amplitude": self.amplitude,
+            "effective_viscosity": self.effective_viscosity,
+            "alpha": self.alpha,
+        }
+
+
+def from_bath(
+    *,
+    diameter_mm: float | None = None,
+    d_hat: float | None = None,
+    gamma_ratio: float,
+    drag: float,
+    a_A: float = math.sqrt(2.0),
+    alpha_model: AlphaModel | str = AlphaModel.GROWTH_RATE,
+    bath: Bath | None = None,
+) -> BathPoint:
+    """Model parameters for a droplet on the bath (model.md section 2).
+
+    Give the droplet either as ``diameter_mm`` [mm] or as ``d_hat`` = d / lambda_F.
+    gamma_ratio: Gamma = gamma / gamma_F in (0, 1). drag: C, typically 0.17 to 0.33.
+    a_A: O(1) prefactor of the wave amplitude A (uncertain; sqrt(2) satisfies beta >= 3 at all
+    six paper points with C = 0.17). alpha_model: see :class:`AlphaModel`.
+    """
+    bath = bath or Bath()
+    if (diameter_mm is None) == (d_hat is None):
+        raise ParameterError("give exactly one of diameter_mm or d_hat")
+    if d_hat is not None:
+        d_hat = _check_range("d_hat", d_hat, 0.0, 1.0)
+        diameter = d_hat * bath.faraday_wavelength
+    else:
+        diameter = _check_range("diameter_mm", diameter_mm, 0.0, 5.0) * 1e-3
+        d_hat = diameter / bath.faraday_wavelength
+    gamma_ratio = _check_range("gamma_ratio", gamma_ratio, 0.0, 1.0, hi_open=True)
+    drag = _check_range("drag", drag, 0.0, 10.0)
+    a_A = _check_range("a_A", a_A, 0.0, 100.0)
+    try:
+        alpha_model = AlphaModel(alpha_model)
+    except ValueError:
+        allowed = ", ".join(m.value for m in AlphaModel)
+        raise ParameterError(f"alpha_model = {alpha_model!r} is unknown; allowed: {allowed}") from None
+
+    rho, sigma, f = bath.density, bath.surface_tension, bath.frequency
+    t_f, k_f, nu_eff = bath.faraday_period, bath.k_faraday, bath.effective_viscosity
+    radius = diameter / 2.0
+    mass = 4.0 / 3.0 * math.pi * radius**3 * rho
+    bond = rho * G * radius**2 / sigma
+    omega = 2.0 * math.pi * f
+    drag_coefficient = drag * mass * G * math.sqrt(rho * radius / sigma) + 6.0 * math.pi * bath.air_viscosity * radius * (
+        1.0 + math.pi * bath.air_density * G * radius / (6.0 * bath.air_viscosity * omega)
+    )
+    amplitude = (
+        a_A
+        * math.sqrt(nu_eff * t_f / (2.0 * math.pi))
+        * k_f**3
+        * radius**2
+        / (3.0 * k_f**2 * radius**2 + bond)
+        * mass
+        * G
+        * bath.sin_phase
+        / sigma
+    )
+    memory = bath.decay_time / (t_f * (1.0 - gamma_ratio))
+    if alpha_model is AlphaModel.GROWTH_RATE:
+        group_velocity = (G + 3.0 * sigma * k_f**2 / rho) / (2.0 * math.pi * f)
+        alpha = nu_eff * k_f**2 / group_velocity**2
+    elif alpha_model is AlphaModel.VISCOUS:
+        alpha = 1.0 / (4.0 * nu_eff)
+    else:
+        alpha = 0.0
+    params = ModelParams(
+        kappa=mass / (drag_coefficient * t_f * memory),
+        beta=mass * G * amplitude * k_f**2 * t_f * memory**2 / drag_coefficient,
+        alpha_hat=alpha / (k_f**2 * t_f * memory),
+        memory=memory,
+    )
+    return BathPoint(
+        params=params,
+        d_hat=d_hat,
+        diameter_mm=diameter * 1e3,
+        gamma_ratio=gamma_ratio,
+        drag=drag,
+        a_A=a_A,
+        alpha_model=alpha_model,
+        mass=mass,
+        drag_coefficient=drag_coefficient,
+        amplitude=amplitude,
+        effective_viscosity=nu_eff,
+        alpha=alpha,
+        bath=bath,
+    )
+
+
+#: The paper's six parameter points (panels a-f of its dip figure); C is not stated there.
+PAPER_POINTS: dict[str, dict[str, float]] = {
+    "A": {"d_hat": 0.19, "gamma_ratio": 0.86},
+    "B": {"d_hat": 0.21, "gamma_ratio": 0.77},
+    "C": {"d_hat": 0.13, "gamma_ratio": 0.88},
+    "D": {"d_hat": 0.21, "gamma_ratio": 0.88},
+    "E": {"d_hat": 0.19, "gamma_ratio": 0.85},
+    "F": {"d_hat": 0.19, "gamma_ratio": 0.90},
+}
+
+
+def paper_table(drags=(0.17, 0.33), a_As=(1.0, math.sqrt(2.0))) -> list[dict]:
+    """kappa, beta, alpha_hat, M_e and V at the paper's points for each (C, a_A)."""
+    rows = []
+    for name, point in PAPER_POINTS.items():
+        for drag in drags:
+            for a_A in a_As:
+                bp = from_bath(**point, drag=drag, a_A=a_A)
+                p = bp.params
+                rows.append(
+                    dict(point=name, **point, drag=drag, a_A=a_A, kappa=p.kappa, beta=p.beta,
+                         alpha_hat=p.alpha_hat, memory=p.memory, speed=p.speed)
+                )
+    return rows
+
+
+if __name__ == "__main__":  # pragma: no cover - prints the README table
+    for r in paper_table():
+        print(
+            f"| {r['point']} | {r['d_hat']} | {r['gamma_ratio']} | {r['drag']} | {r['a_A']:.4f} | "
+            f"{r['kappa']:.3f} | {r['beta']:.3f} | {r['alpha_hat']:.5f} | {r['memory']:.3f} | "
+            f"{r['speed']:.4f} |"
+        )

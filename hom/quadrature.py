@@ -1,0 +1,138 @@
+"""Quadrature of the history integral over past lags z = l * dt (model.md section 4).
+
+The integrand of the history force is smooth in z and decays like exp(-z), so an end-corrected
+(Gregory) trapezoid rule is accurate to O(h^6) on a uniform grid: the corrections remove the
+Euler-Maclaurin terms at each tier's ends; at the far end of the window the integrand is below
+the truncation tolerance and the sum is simply cut. The error of a tier of spacing h starting at
+lag z scales like exp(-z) (h w)^6, w ~ sqrt(1 + V^2) the integrand's frequency, so older lags
+can sit on coarser grids (:func:`auto_tiers`). A single tier of stride 1 is the brute-force sum
+over every stored step, kept as the reference (``tiers="brute"``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+# Gregory's coefficients for the forward-difference end correction, orders 1..5
+_GREGORY = (1 / 12, -1 / 24, 19 / 720, -3 / 160, 863 / 60480)
+#: Fewest intervals a tier may have (its two corrected ends must fit).
+MIN_INTERVALS = 8
+#: Empirical constant of the tier error model err = C exp(-z) (h w)^6 (tests/test_quadrature.py).
+ERROR_CONSTANT = 0.02
+
+
+def _difference_weights(k: int) -> np.ndarray:
+    """Coefficients of f_0..f_k in the k-th forward difference Delta^k f_0."""
+    return np.array([(-1) ** (k - j) * math.comb(k, j) for j in range(k + 1)], dtype=float)
+
+
+def end_correction() -> np.ndarray:
+    """What to add (in units of h) to the unit weights at points 0..5 from an end: the
+    trapezoid's half weight and Gregory's corrections up to fifth differences."""
+    corr = np.zeros(len(_GREGORY) + 1)
+    corr[0] = -0.5
+    for k, g in enumerate(_GREGORY, start=1):
+        corr[: k + 1] += g * _difference_weights(k)
+    return corr
+
+
+def gregory_weights(n_intervals: int, *, far_end: bool) -> np.ndarray:
+    """Weights (in units of h) for n_intervals + 1 equally spaced points (start corrected)."""
+    corr = end_correction()
+    if n_intervals < len(corr) - 1:
+        raise ValueError(f"need at least {len(corr) - 1} intervals, got {n_intervals}")
+    w = np.ones(n_intervals + 1)
+    w[: len(corr)] += corr
+    if far_end:
+        w[-len(corr):] += corr[::-1]
+    return w
+
+
+@dataclass(frozen=True)
+class HistoryPlan:
+    """Tiers, weights and ring size of the history quadrature.
+
+    dt [T_F M_e]; tier_start: nominal first lag of each tier [steps]; tier_stride: spacing of
+    each tier [steps], each dividing the next; n_last: intervals of the last tier; corr: end
+    correction; inv_zeps[l] = 1 / (l dt + 1/M_e); capacity: ring length [steps].
+    """
+
+    dt: float
+    window: float
+    tier_start: np.ndarray
+    tier_stride: np.ndarray
+    n_last: int
+    corr: np.ndarray
+    inv_zeps: np.ndarray
+    capacity: int
+
+    @property
+    def is_brute_force(self) -> bool:
+        return len(self.tier_stride) == 1 and self.tier_stride[0] == 1
+
+    @property
+    def terms_per_source(self) -> float:
+        """Mean number of history points summed per (droplet, source droplet) pair and stage."""
+        lags = list(self.tier_start) + [self.tier_start[-1] + self.n_last * self.tier_stride[-1]]
+        return float(sum((lags[k + 1] - lags[k]) / s + 1 for k, s in enumerate(self.tier_stride)))
+
+    def describe(self) -> str:
+        parts = [f"z>={s * self.dt:.3g}: every {m} step(s)" for s, m in zip(self.tier_start, self.tier_stride)]
+        return "; ".join(parts)
+
+
+def auto_tiers(*, dt: float, window: float, speed: float, tol: float = 1e-8) -> list[tuple[float, int]]:
+    """Tiers [(start z, stride)] whose modelled error stays below tol (relative to the force).
+
+    Stride doubles from tier to tier; a tier of spacing h starts once
+    C exp(-z) (h w)^6 <= tol, w = 1.5 sqrt(1 + V^2) (droplets briefly outrun V in encounters).
+    """
+    omega = 1.5 * math.sqrt(1.0 + speed * speed)
+    tiers = [(0, 1)]  # (start lag [steps], stride)
+    window_steps = window / dt
+    while True:
+        start, stride = tiers[-1]
+        nxt = 2 * stride
+        h = nxt * dt
+        model = ERROR_CONSTANT * (h * omega) ** 6
+        z = math.log(model / tol) if model > tol else 0.0
+        lag = max(int(math.ceil(z / dt)), start + (MIN_INTERVALS + 1) * stride + nxt)
+        if lag + MIN_INTERVALS * nxt > window_steps or h * omega > 1.0:
+            return [(s * dt, m) for s, m in tiers]
+        tiers.append((lag, nxt))
+
+
+def history_plan(*, dt: float, window: float, memory: float, tiers) -> HistoryPlan:
+    """Build the quadrature. tiers: list of (start z [T_F M_e], stride [steps]) or "brute"."""
+    if isinstance(tiers, str) and tiers == "brute":
+        tiers = [(0.0, 1)]
+    starts, strides = [], []
+    for z, m in tiers:
+        starts.append(int(round(z / dt)))
+        strides.append(int(m))
+    if starts[0] != 0:
+        raise ValueError("the first tier must start at z = 0")
+    for k in range(1, len(strides)):
+        if strides[k] % strides[k - 1] or strides[k] <= strides[k - 1]:
+            raise ValueError("each tier's stride must be a larger multiple of the previous one")
+        if starts[k] - starts[k - 1] < (MIN_INTERVALS + 1) * strides[k - 1] + strides[k]:
+            raise ValueError(f"tier {k} starts too soon after tier {k - 1}")
+    window_steps = int(math.ceil(window / dt))
+    last_start, last_stride = starts[-1], strides[-1]
+    n_last = max(MIN_INTERVALS, int(math.ceil((window_steps - last_start) / last_stride)))
+    max_lag = last_start + last_stride - 1 + n_last * last_stride
+    capacity = max_lag + 1
+    lags = np.arange(capacity + 1) * dt
+    return HistoryPlan(
+        dt=dt,
+        window=window,
+        tier_start=np.array(starts, dtype=np.int32),
+        tier_stride=np.array(strides, dtype=np.int32),
+        n_last=n_last,
+        corr=end_correction(),
+        inv_zeps=1.0 / (lags + 1.0 / memory),
+        capacity=capacity,
+    )

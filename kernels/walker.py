@@ -1,0 +1,201 @@
+"""Warp device code for the stroboscopic walker model (model.md section 1). Kernels only.
+
+Conventions: float64 throughout; lengths in 1/k_F, time in T_F * M_e.
+One thread owns one trajectory and steps all of its droplets, so a launch advances a whole batch
+and trajectories never share memory (results do not depend on how a batch is split).
+
+History layout: ``hist[b, j, s % cap]`` is droplet j's position at absolute step s. At the start
+of step n the ring holds steps n-1 ... n-cap. The history integral over past lags l (z = l dt) is
+an end-corrected (Gregory) trapezoid sum on tiers of growing spacing (hom.quadrature): the newest
+lags at every step, older ones on grids of absolute steps divisible by the tier's stride, so the
+nodes of a tier never move as time advances. One tier of stride 1 is the brute-force sum.
+"""
+
+import warp as wp
+
+from kernels.bessel import bessel_j0_j1x
+
+STATUS_OK = wp.constant(0)
+STATUS_DIVERGED = wp.constant(1)
+
+
+@wp.func
+def wave_push(d: wp.vec2d, a: wp.float64, alpha_on: int) -> wp.vec2d:
+    """-grad_r of J0(|r - p|) exp(-a |r - p|^2) at r - p = d (a = alpha_hat / (z + eps)).
+
+    = d * (J1(rho)/rho + 2 a J0(rho)) * exp(-a rho^2): regular at rho = 0, where it vanishes.
+    """
+    rho2 = wp.dot(d, d)
+    b = bessel_j0_j1x(wp.sqrt(rho2))
+    if alpha_on == 0:
+        return d * b[1]
+    return d * ((b[1] + wp.float64(2.0) * a * b[0]) * wp.exp(-a * rho2))
+
+
+@wp.func
+def gregory_weight(idx: int, n: int, far_end: int, corr: wp.array(dtype=wp.float64)) -> wp.float64:
+    """Weight (in units of h) of point idx of an end-corrected trapezoid over n intervals."""
+    w = wp.float64(1.0)
+    m = corr.shape[0]
+    if idx < m:
+        w += corr[idx]
+    if far_end != 0 and n - idx < m:
+        w += corr[n - idx]
+    return w
+
+
+@wp.func
+def history_force(
+    b: int,
+    i: int,
+    r: wp.vec2d,
+    eval_pos: wp.array2d(dtype=wp.vec2d),
+    hist: wp.array3d(dtype=wp.vec2d),
+    step: int,
+    n_drop: int,
+    tier_start: wp.array(dtype=int),
+    tier_stride: wp.array(dtype=int),
+    n_last: int,
+    corr: wp.array(dtype=wp.float64),
+    dt: wp.float64,
+    inv_zeps: wp.array(dtype=wp.float64),
+    alpha_hat: wp.float64,
+    alpha_on: int,
+) -> wp.vec2d:
+    """Sum over all droplets' pasts of the wave push on droplet i at r, at absolute step ``step``.
+
+    Lag 0 is the droplets' evaluation positions ``eval_pos[b, j]``; lag l >= 1 is read from the
+    ring (``step`` >= cap, so ``step - l`` is never negative). Tier k spans lags from its aligned
+    start to the next tier's aligned start, every tier_stride[k] steps, with an end-corrected
+    trapezoid rule; the last tier has n_last intervals and a plain cut. Returns force / beta.
+    """
+    cap = hist.shape[2]
+    n_tiers = tier_stride.shape[0]
+    total = wp.vec2d(wp.float64(0.0), wp.float64(0.0))
+    for j in range(n_drop):
+        acc = wp.vec2d(wp.float64(0.0), wp.float64(0.0))
+        l_start = int(0)
+        for k in range(n_tiers):
+            m = tier_stride[k]
+            far_end = int(1)
+            n = n_last
+            if k + 1 < n_tiers:
+                nxt = tier_start[k + 1]
+                m_next = tier_stride[k + 1]
+                l_end = nxt + (step - nxt) % m_next  # first lag >= nxt on the next tier's grid
+                n = (l_end - l_start) / m
+            else:
+                far_end = 0
+            h = dt * wp.float64(float(m))
+            decay = wp.exp(-dt * wp.float64(float(l_start)))
+            step_decay = wp.exp(-h)
+            slot = (step - l_start) % cap
+            for idx in range(n + 1):
+                lag = l_start + idx * m
+                w = h * gregory_weight(idx, n, far_end, corr) * decay
+                if lag == 0:
+                    if j != i:  # the self term vanishes at lag 0
+                        acc += w * wave_push(r - eval_pos[b, j], alpha_hat * inv_zeps[0], alpha_on)
+                else:
+                    acc += w * wave_push(r - hist[b, j, slot], alpha_hat * inv_zeps[lag], alpha_on)
+                decay *= step_decay
+                slot -= m
+                if slot < 0:
+                    slot += cap
+            l_start = l_start + n * m
+        total += acc
+    return total
+
+
+@wp.kernel
+def fill_straight_history(
+    pos: wp.array2d(dtype=wp.vec2d),
+    vel: wp.array2d(dtype=wp.vec2d),
+    dt: wp.float64,
+    hist: wp.array3d(dtype=wp.vec2d),
+):
+    """The droplets have walked in a straight line at their initial velocity before t = 0."""
+    b, j, k = wp.tid()
+    cap = hist.shape[2]
+    lag = cap - k  # t = 0 is absolute step cap, so slot k holds step k, lag cap - k
+    hist[b, j, k] = pos[b, j] - vel[b, j] * (wp.float64(float(lag)) * dt)
+
+
+@wp.kernel
+def advance_heun(
+    pos: wp.array2d(dtype=wp.vec2d),
+    vel: wp.array2d(dtype=wp.vec2d),
+    hist: wp.array3d(dtype=wp.vec2d),
+    force0: wp.array2d(dtype=wp.vec2d),
+    pos_pred: wp.array2d(dtype=wp.vec2d),
+    vel_pred: wp.array2d(dtype=wp.vec2d),
+    status: wp.array(dtype=int),
+    split_flip: wp.array2d(dtype=int),
+    split_done: wp.array2d(dtype=int),
+    step0: int,
+    n_steps: int,
+    dt: wp.float64,
+    kappa: wp.float64,
+    beta: wp.float64,
+    alpha_hat: wp.float64,
+    tier_start: wp.array(dtype=int),
+    tier_stride: wp.array(dtype=int),
+    n_last: int,
+    corr: wp.array(dtype=wp.float64),
+    inv_zeps: wp.array(dtype=wp.float64),
+    speed_limit: wp.float64,
+    split_halfwidth: wp.float64,
+):
+    """Advance trajectory b by n_steps modified-Euler (Heun) steps from absolute step step0.
+
+    kappa r'' + r' = F(r, t): predictor with F at (r_n, t_n), corrector with F at the predicted
+    (r*, t_n + dt), both with the full history. A trajectory whose speed exceeds speed_limit or
+    turns NaN is marked STATUS_DIVERGED and frozen; the others are unaffected.
+    If split_halfwidth > 0 the ad hoc beam splitter acts once per droplet on entering |x| < it.
+    """
+    b = wp.tid()
+    if status[b] != STATUS_OK:
+        return
+    n_drop = pos.shape[1]
+    cap = hist.shape[2]
+    alpha_on = int(0)
+    if alpha_hat > wp.float64(0.0):
+        alpha_on = 1
+    inv_kappa = wp.float64(1.0) / kappa
+    half_dt = wp.float64(0.5) * dt
+    for n in range(step0, step0 + n_steps):
+        for i in range(n_drop):
+            f = beta * history_force(b, i, pos[b, i], pos, hist, n, n_drop, tier_start, tier_stride,
+                                     n_last, corr, dt, inv_zeps, alpha_hat, alpha_on)
+            acc = (f - vel[b, i]) * inv_kappa
+            force0[b, i] = acc
+            pos_pred[b, i] = pos[b, i] + dt * vel[b, i]
+            vel_pred[b, i] = vel[b, i] + dt * acc
+        for i in range(n_drop):
+            hist[b, i, n % cap] = pos[b, i]
+        bad = int(0)
+        for i in range(n_drop):
+            f = beta * history_force(b, i, pos_pred[b, i], pos_pred, hist, n + 1, n_drop, tier_start,
+                                     tier_stride, n_last, corr, dt, inv_zeps, alpha_hat, alpha_on)
+            acc = (f - vel_pred[b, i]) * inv_kappa
+            v_new = vel[b, i] + half_dt * (force0[b, i] + acc)
+            pos[b, i] = pos[b, i] + half_dt * (vel[b, i] + vel_pred[b, i])
+            vel[b, i] = v_new
+            speed = wp.length(v_new)
+            if speed > speed_limit or wp.isnan(speed):
+                bad = 1
+        if bad != 0:
+            status[b] = STATUS_DIVERGED
+            return
+        if split_halfwidth > wp.float64(0.0):
+            for i in range(n_drop):
+                x = pos[b, i][0]
+                if split_done[b, i] == 0 and wp.abs(x) < split_halfwidth:
+                    split_done[b, i] = 1
+                    if split_flip[b, i] != 0:
+                        v = vel[b, i]
+                        vel[b, i] = wp.vec2d(-v[0], v[1])
+                        # mirror the stored past about the vertical line through the droplet
+                        for k in range(cap):
+                            p = hist[b, i, k]
+                            hist[b, i, k] = wp.vec2d(x + x - p[0], p[1])

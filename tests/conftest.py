@@ -1,0 +1,16 @@
+import os
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "tests"))
+os.environ.setdefault("HOM_KERNEL_CACHE", str(ROOT / ".warp-cache"))
+
+import pytest  # noqa: E402
+
+
+@pytest.fixture(scope="session")
+def point_c():
+    from hom.params import PAPER_POINTS, from_bath
+
+    return from_bath(**PAPER_POINTS["C"], drag=0.17).params

@@ -1,0 +1,92 @@
+"""A plain-numpy reference implementation of the two-droplet model, independent of hom.
+
+Same model (model.md section 1), same discretisation as hom's brute-force path: Heun steps of
+dt, the history integral as a trapezoid sum over every stored step with end corrections, cut at
+the window. The end corrections are derived here from scratch (exactness on polynomials), and
+the Bessel functions come from scipy, so agreement checks hom's kernels, weights and stepping.
+Vectorised over history lags (and over trajectories), as a careful numpy script would be.
+"""
+
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+
+import numpy as np
+from scipy import special
+
+
+def gregory_numbers(count: int) -> list[Fraction]:
+    """G_0..G_{count-1} of x / ln(1 + x) = sum G_n x^n, from ln(1+x)/x = sum (-1)^n x^n/(n+1)."""
+    g = [Fraction(1)]
+    for n in range(1, count):
+        g.append(-sum(Fraction((-1) ** k, k + 1) * g[n - k] for k in range(1, n + 1)))
+    return g
+
+
+def end_corrections(order: int = 5) -> np.ndarray:
+    """Gregory's start correction: add -sum_{k=1}^{order} G_{k+1} Delta^k f_0 to the trapezoid
+    rule; returned as the change of the unit weights at points 0..order (incl. the half weight)."""
+    g = gregory_numbers(order + 2)
+    c = np.zeros(order + 1)
+    c[0] = -0.5
+    for k in range(1, order + 1):
+        for j in range(k + 1):
+            c[j] += float(-g[k + 1] * (-1) ** (k - j) * math.comb(k, j))
+    return c
+
+
+def history_weights(dt: float, window: float) -> np.ndarray:
+    """Weights of lags 0..n with exp(-z) folded in; start corrected, far end cut."""
+    n = max(8, int(math.ceil(window / dt)))
+    w = np.ones(n + 1)
+    c = end_corrections()
+    w[: len(c)] += c
+    return dt * w * np.exp(-np.arange(n + 1) * dt)
+
+
+class ReferenceWalkers:
+    """Trajectories [traj, droplet, 2] stepped with numpy; history as a growing list."""
+
+    def __init__(self, kappa, beta, alpha_hat, memory, positions, velocities, *, dt, window):
+        self.kappa, self.beta, self.alpha_hat = kappa, beta, alpha_hat
+        self.eps = 1.0 / memory
+        self.dt = dt
+        self.w = history_weights(dt, window)
+        self.n_lags = len(self.w)
+        self.z = np.arange(self.n_lags) * dt
+        self.r = np.array(positions, dtype=float)
+        self.v = np.array(velocities, dtype=float)
+        # past[l - 1] = positions at lag l (straight line at the initial velocity)
+        lags = np.arange(1, self.n_lags)[:, None, None, None]
+        self.past = self.r[None] - self.v[None] * lags * dt  # [lag-1, traj, droplet, 2]
+
+    def force(self, r_eval, past):
+        """F [traj, droplet, 2] on each droplet at r_eval, lags 1.. from ``past``."""
+        pts = np.concatenate([r_eval[None], past[: self.n_lags - 1]])  # [lag, traj, src, 2]
+        d = r_eval[None, :, :, None, :] - pts[:, :, None, :, :]  # [lag, traj, i, j, 2]
+        rho = np.sqrt((d**2).sum(-1))
+        safe = np.where(rho > 0, rho, 1.0)
+        j1x = np.where(rho > 0, special.j1(safe) / safe, 0.5)
+        a = self.alpha_hat / (self.z + self.eps)
+        a = a[:, None, None, None]
+        g = (j1x + 2 * a * special.j0(rho)) * np.exp(-a * rho**2)
+        weighted = (self.w[:, None, None, None] * g)[..., None] * d
+        return self.beta * weighted.sum(axis=(0, 3))
+
+    def step(self):
+        dt, k = self.dt, self.kappa
+        f0 = self.force(self.r, self.past)
+        a0 = (f0 - self.v) / k
+        rp, vp = self.r + dt * self.v, self.v + dt * a0
+        past = np.concatenate([self.r[None], self.past[:-1]])
+        f1 = self.force(rp, past)
+        a1 = (f1 - vp) / k
+        self.r = self.r + 0.5 * dt * (self.v + vp)
+        self.v = self.v + 0.5 * dt * (a0 + a1)
+        self.past = past
+
+    def run(self, n_steps):
+        for _ in range(n_steps):
+            self.step()
+        return self.r, self.v

@@ -1,0 +1,130 @@
+import numpy as np
+import pytest
+
+from hom.engine import Numerics, simulate
+from hom.errors import ParameterError
+from hom.launch import hom_launch, nominal_launch
+from hom.params import ModelParams
+from reference import ReferenceWalkers
+
+
+def _final(ds):
+    return np.stack([ds.x.isel(time=-1).values, ds.y.isel(time=-1).values], -1)
+
+
+def _speed(ds):
+    return np.hypot(ds.vx, ds.vy).values
+
+
+@pytest.mark.parametrize("alpha_hat", [0.0, 0.0017])
+def test_free_walker_relaxes_to_V(alpha_hat):
+    p = ModelParams(kappa=0.9, beta=3.4, alpha_hat=alpha_hat, memory=6.07)
+    # start slower than V, with a straight past at that slower speed
+    v0 = 0.7 * p.speed
+    ds = simulate(p, [[[0.0, 0.0]]], [[[v0, 0.0]]], t_end=60.0, record_every=1.0)
+    v = _speed(ds)[0, 0]
+    assert abs(v[-1] - p.speed) / p.speed <= 1e-3
+    assert abs(v[0] - p.speed) / p.speed > 0.2
+
+
+def test_free_walker_at_V_stays_at_V_and_straight():
+    p = ModelParams(kappa=0.9, beta=5.0, alpha_hat=0.002, memory=5.0)
+    ds = simulate(p, [[[1.0, 2.0]]], [[[0.0, p.speed]]], t_end=20.0, record_every=5.0)
+    assert np.max(np.abs(_speed(ds) - p.speed)) / p.speed <= 1e-6
+    np.testing.assert_allclose(ds.x.values, 1.0, atol=1e-9)
+
+
+def _encounter(p):
+    # two droplets 8 and 5 from the origin on crossing paths: they interact at once
+    pos, vel = nominal_launch(3.0, p.speed, r1=8.0)
+    return pos[None], vel[None]
+
+
+def test_matches_plain_numpy_reference(point_c):
+    p = point_c
+    pos, vel = _encounter(p)
+    dt, window = 1 / 32, 10.0
+    ref = ReferenceWalkers(p.kappa, p.beta, p.alpha_hat, p.memory, pos, vel, dt=dt, window=window)
+    r, v = ref.run(320)
+    ds = simulate(p, pos, vel, t_end=10.0, dt=dt, history=window, tiers="brute", threads=1)
+    assert np.max(np.abs(_final(ds) - r)) <= 1e-8
+    vel_hom = np.stack([ds.vx.isel(time=-1).values, ds.vy.isel(time=-1).values], -1)
+    assert np.max(np.abs(vel_hom - v)) <= 1e-8
+    # and the droplets really did interact: not straight lines
+    straight = pos + vel * 10.0
+    assert np.max(np.abs(r - straight)) > 0.5
+
+
+def test_second_order_convergence_in_dt(point_c):
+    p = point_c
+    pos, vel = _encounter(p)
+    x = [_final(simulate(p, pos, vel, t_end=8.0, dt=dt, history=12.0, tiers="brute"))
+         for dt in (1 / 8, 1 / 16, 1 / 32, 1 / 64)]
+    d = [np.max(np.abs(x[k] - x[k + 1])) for k in range(3)]
+    orders = np.log2([d[0] / d[1], d[1] / d[2]])
+    assert np.all((orders > 1.8) & (orders < 2.3)), orders
+
+
+def test_mirror_symmetry_at_tau_zero(point_c):
+    p = point_c
+    pos, vel = hom_launch(0.0, p.speed, d_hat=0.13, seed=0, realisations=np.arange(1), jitter=False)
+    ds = simulate(p, pos, vel, t_end=120.0, record_every=10.0)
+    x, y = ds.x.values[0], ds.y.values[0]
+    np.testing.assert_allclose(x[1], -x[0], atol=1e-9)
+    np.testing.assert_allclose(y[1], y[0], atol=1e-9)
+
+
+def test_thread_count_invariance_is_bitwise(point_c):
+    p = point_c
+    pos, vel = hom_launch(2.0, p.speed, d_hat=0.13, seed=3, realisations=np.arange(5))
+    pos = pos * 0.2  # start near the origin so they interact within a short run
+    runs = [simulate(p, pos, vel, t_end=4.0, record_every=1.0, threads=t) for t in (1, 2, 3)]
+    for other in runs[1:]:
+        for name in ("x", "y", "vx", "vy"):
+            assert np.array_equal(runs[0][name].values, other[name].values)
+
+
+def test_any_number_of_droplets(point_c):
+    p = point_c
+    pos = np.array([[[0.0, 0.0], [6.0, 0.0], [3.0, 5.0]]])
+    vel = np.array([[[0.0, p.speed], [0.0, p.speed], [0.0, p.speed]]])
+    ds = simulate(p, pos, vel, t_end=2.0, record_every=1.0)
+    assert ds.x.shape == (1, 3, 3)
+    assert np.all(np.isfinite(ds.x.values))
+
+
+def test_dataset_has_units_and_attributes(point_c):
+    ds = simulate(point_c, [[[0.0, 0.0]]], [[[point_c.speed, 0.0]]], t_end=1.0, record_every=0.5)
+    for name in list(ds.data_vars) + list(ds.coords):
+        assert "units" in ds[name].attrs and "long_name" in ds[name].attrs, name
+    assert ds.attrs["beta"] == point_c.beta
+    assert ds.attrs["numerics_dt"] == Numerics().dt
+    assert ds.time.values.tolist() == [0.0, 0.5, 1.0]
+
+
+def test_divergence_is_marked_and_isolated(point_c):
+    p = point_c
+    # trajectory 0 is launched far faster than any walker: it is flagged and frozen
+    pos = np.array([[[0.0, 0.0], [30.0, 0.0]], [[0.0, 0.0], [30.0, 0.0]]])
+    vel = np.array([[[500.0, 0.0], [0.0, p.speed]], [[p.speed, 0.0], [0.0, p.speed]]])
+    ds = simulate(p, pos, vel, t_end=2.0, record_every=1.0)
+    assert ds.status.values.tolist() == [1, 0]
+    alone = simulate(p, pos[1:], vel[1:], t_end=2.0, record_every=1.0)
+    assert np.array_equal(ds.x.values[1], alone.x.values[0])
+
+
+@pytest.mark.parametrize(
+    "kwargs, field",
+    [(dict(dt=0.0), "dt"), (dict(dt=1.0), "dt"), (dict(history=0.5), "history"), (dict(tiers="fast"), "tiers"),
+     (dict(tol=1.0), "tol")],
+)
+def test_numerics_validation(kwargs, field):
+    with pytest.raises(ParameterError, match=f"^{field}"):
+        Numerics(**kwargs)
+
+
+def test_simulate_validation(point_c):
+    with pytest.raises(ParameterError, match="positions"):
+        simulate(point_c, np.zeros((1, 2, 3)), np.zeros((1, 2, 3)), t_end=1.0)
+    with pytest.raises(ParameterError, match="t_end"):
+        simulate(point_c, np.zeros((1, 1, 2)), np.zeros((1, 1, 2)), t_end=-1.0)
