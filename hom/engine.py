@@ -5,6 +5,7 @@ Units: lengths in 1/k_F, time in T_F * M_e, velocities in 1/(k_F T_F M_e).
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 import threading
@@ -14,6 +15,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 import warp as wp
 import xarray as xr
+from scipy import special
 
 from hom.errors import ParameterError
 from hom.params import ModelParams
@@ -24,6 +26,10 @@ DEFAULT_DT = 1.0 / 64.0
 DEFAULT_TIERS = "auto"
 #: Target relative error of the tiered history sum against the brute-force sum.
 DEFAULT_TOL = 1e-7
+#: Bessel functions in the history sum: "table" (cubic Hermite, spacing 1/32) or "exact".
+DEFAULT_BESSEL = "table"
+BESSEL_TABLE_SPACING = 1.0 / 32.0
+BESSEL_TABLE_RANGE = 512.0  # [1/k_F]; beyond it the exact functions are used
 #: History window [T_F M_e]; exp(-20) ~ 2e-9 of the force is cut (model.md section 4).
 DEFAULT_HISTORY = 20.0
 #: A trajectory faster than this many free speeds (or NaN) is marked diverged and frozen.
@@ -61,13 +67,15 @@ class Numerics:
     dt: time step [T_F M_e]. history: memory window W [T_F M_e].
     tiers: "auto" (coarser grids for older lags, chosen by ``tol``), "brute" (every step), or an
     explicit tuple of (start z [T_F M_e], stride [steps]). tol: target relative force error of
-    "auto" against "brute".
+    "auto" against "brute". bessel: "table" (interpolated, error ~1e-9) or "exact" (~1e-13).
+    The brute-force reference is ``Numerics(tiers="brute", bessel="exact")``.
     """
 
     dt: float = DEFAULT_DT
     history: float = DEFAULT_HISTORY
     tiers: str | tuple = DEFAULT_TIERS
     tol: float = DEFAULT_TOL
+    bessel: str = DEFAULT_BESSEL
 
     def __post_init__(self):
         if not (math.isfinite(self.dt) and 0 < self.dt <= 0.5):
@@ -76,6 +84,8 @@ class Numerics:
             raise ParameterError(f"history = {self.history!r} is out of range; allowed [1, 100]")
         if not (isinstance(self.tiers, (tuple, list)) or self.tiers in ("auto", "brute")):
             raise ParameterError(f"tiers = {self.tiers!r} is not allowed; allowed: auto, brute, or (z, stride) pairs")
+        if self.bessel not in ("table", "exact"):
+            raise ParameterError(f"bessel = {self.bessel!r} is not allowed; allowed: table, exact")
         if not (math.isfinite(self.tol) and 1e-14 <= self.tol <= 1e-2):
             raise ParameterError(f"tol = {self.tol!r} is out of range; allowed [1e-14, 1e-2]")
 
@@ -92,6 +102,17 @@ class Numerics:
         d = asdict(self)
         d["tiers"] = self.tiers if isinstance(self.tiers, str) else [list(t) for t in self.tiers]
         return d
+
+
+@functools.lru_cache(maxsize=4)
+def bessel_table(spacing: float = BESSEL_TABLE_SPACING, x_max: float = BESSEL_TABLE_RANGE) -> np.ndarray:
+    """Nodes x_k = k * spacing of (J0, J0', J1/x, (J1/x)') [n, 4] for cubic Hermite lookup."""
+    x = np.arange(int(round(x_max / spacing)) + 1) * spacing
+    safe = np.where(x > 0, x, 1.0)
+    j0, j1, j2 = special.j0(x), special.j1(x), special.jv(2, x)
+    j1x = np.where(x > 0, j1 / safe, 0.5)
+    dj1x = np.where(x > 0, -j2 / safe, 0.0)  # d/dx (J1/x) = -J2/x
+    return np.stack([j0, -j1, j1x, dj1x], axis=1)
 
 
 class Ensemble:
@@ -149,6 +170,12 @@ class Ensemble:
         self._tier_stride = wp.array(p.tier_stride, dtype=int, device=dev)
         self._corr = wp.array(p.corr, dtype=wp.float64, device=dev)
         self._inv_zeps = wp.array(p.inv_zeps, dtype=wp.float64, device=dev)
+        if numerics.bessel == "table":
+            self._table = wp.array(bessel_table(), dtype=wp.vec4d, device=dev)
+            self._inv_delta = 1.0 / BESSEL_TABLE_SPACING
+        else:
+            self._table = wp.zeros(1, dtype=wp.vec4d, device=dev)
+            self._inv_delta = 0.0
         speed = params.speed if params.walks else 1.0
         self.speed_limit = SPEED_LIMIT_FACTOR * max(speed, 1.0)
         wp.launch(walker.fill_straight_history, dim=(n_traj, n_drop, cap),
@@ -171,11 +198,35 @@ class Ensemble:
                 self.pos, self.vel, self.hist, self.force0, self.pos_pred, self.vel_pred,
                 self.status, self.split_flip, self.split_done,
                 self.step, n_steps, self.numerics.dt, prm.kappa, prm.beta, prm.alpha_hat,
-                self._tier_start, self._tier_stride, p.n_last, self._corr, self._inv_zeps, self.speed_limit, self.split_halfwidth,
+                self._tier_start, self._tier_stride, p.n_last, self._corr, self._inv_zeps, self.speed_limit, self.split_halfwidth, self._table, self._inv_delta,
             ],
             device=self.device,
         )
         self.step += n_steps
+
+    def force(self, numerics: Numerics | None = None) -> np.ndarray:
+        """Wave force [trajectory, droplet, 2] on each droplet now, from the stored history,
+        with this ensemble's quadrature or another one (``numerics``) over the same history."""
+        from kernels import walker
+
+        numerics = numerics or self.numerics
+        plan = numerics.plan(self.params)
+        if plan.capacity > self.plan.capacity:
+            raise ParameterError("numerics: that quadrature needs a longer history than is stored")
+        dev = self.device
+        if numerics.bessel == "table":
+            table = wp.array(bessel_table(), dtype=wp.vec4d, device=dev)
+            inv_delta = 1.0 / BESSEL_TABLE_SPACING
+        else:
+            table, inv_delta = wp.zeros(1, dtype=wp.vec4d, device=dev), 0.0
+        out = wp.zeros((self.n_traj, self.n_drop), dtype=wp.vec2d, device=dev)
+        inv_zeps = np.resize(plan.inv_zeps, self.plan.capacity + 1)
+        wp.launch(walker.evaluate_force, dim=(self.n_traj, self.n_drop), inputs=[
+            self.pos, self.hist, self.step, self.params.beta, self.params.alpha_hat,
+            wp.array(plan.tier_start, dtype=int, device=dev), wp.array(plan.tier_stride, dtype=int, device=dev),
+            plan.n_last, wp.array(plan.corr, dtype=wp.float64, device=dev), numerics.dt,
+            wp.array(inv_zeps, dtype=wp.float64, device=dev), table, inv_delta, out], device=dev)
+        return out.numpy()
 
     def state(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(positions, velocities [trajectory, droplet, 2], status [trajectory]) as numpy."""
@@ -275,6 +326,7 @@ def simulate(
     history: float = DEFAULT_HISTORY,
     tiers=DEFAULT_TIERS,
     tol: float = DEFAULT_TOL,
+    bessel: str = DEFAULT_BESSEL,
     record_every: float | None = None,
     device: str = "cpu",
     threads: int | None = None,
@@ -288,7 +340,7 @@ def simulate(
     ``vy`` with dims (trajectory, droplet, time) and a ``status`` per trajectory (0 ok,
     1 diverged); the parameters and numerics are attributes.
     """
-    numerics = Numerics(dt=dt, history=history, tiers=tiers, tol=tol)
+    numerics = Numerics(dt=dt, history=history, tiers=tiers, tol=tol, bessel=bessel)
     positions = np.asarray(positions, dtype=np.float64)
     velocities = np.asarray(velocities, dtype=np.float64)
     if positions.ndim == 2:

@@ -20,13 +20,41 @@ STATUS_DIVERGED = wp.constant(1)
 
 
 @wp.func
-def wave_push(d: wp.vec2d, a: wp.float64, alpha_on: int) -> wp.vec2d:
+def bessel_table(x: wp.float64, table: wp.array(dtype=wp.vec4d), inv_delta: wp.float64) -> wp.vec2d:
+    """(J0(x), J1(x)/x) by cubic Hermite interpolation of ``table`` (values and x-derivatives at
+    x = k / inv_delta); the exact functions beyond the table."""
+    u = x * inv_delta
+    k = int(u)
+    if k >= table.shape[0] - 1:
+        return bessel_j0_j1x(x)
+    t = u - wp.float64(float(k))
+    a = table[k]
+    c = table[k + 1]
+    s = wp.float64(1.0) - t
+    h00 = (wp.float64(1.0) + wp.float64(2.0) * t) * s * s
+    h01 = t * t * (wp.float64(3.0) - wp.float64(2.0) * t)
+    delta = wp.float64(1.0) / inv_delta
+    h10 = t * s * s * delta
+    h11 = -t * t * s * delta
+    return wp.vec2d(h00 * a[0] + h10 * a[1] + h01 * c[0] + h11 * c[1],
+                    h00 * a[2] + h10 * a[3] + h01 * c[2] + h11 * c[3])
+
+
+@wp.func
+def wave_push(d: wp.vec2d, a: wp.float64, alpha_on: int, table: wp.array(dtype=wp.vec4d),
+              inv_delta: wp.float64) -> wp.vec2d:
     """-grad_r of J0(|r - p|) exp(-a |r - p|^2) at r - p = d (a = alpha_hat / (z + eps)).
 
     = d * (J1(rho)/rho + 2 a J0(rho)) * exp(-a rho^2): regular at rho = 0, where it vanishes.
+    Bessel functions from ``table`` when inv_delta > 0, else exact.
     """
     rho2 = wp.dot(d, d)
-    b = bessel_j0_j1x(wp.sqrt(rho2))
+    rho = wp.sqrt(rho2)
+    b = wp.vec2d()
+    if inv_delta > wp.float64(0.0):
+        b = bessel_table(rho, table, inv_delta)
+    else:
+        b = bessel_j0_j1x(rho)
     if alpha_on == 0:
         return d * b[1]
     return d * ((b[1] + wp.float64(2.0) * a * b[0]) * wp.exp(-a * rho2))
@@ -61,6 +89,8 @@ def history_force(
     inv_zeps: wp.array(dtype=wp.float64),
     alpha_hat: wp.float64,
     alpha_on: int,
+    table: wp.array(dtype=wp.vec4d),
+    inv_delta: wp.float64,
 ) -> wp.vec2d:
     """Sum over all droplets' pasts of the wave push on droplet i at r, at absolute step ``step``.
 
@@ -95,9 +125,9 @@ def history_force(
                 w = h * gregory_weight(idx, n, far_end, corr) * decay
                 if lag == 0:
                     if j != i:  # the self term vanishes at lag 0
-                        acc += w * wave_push(r - eval_pos[b, j], alpha_hat * inv_zeps[0], alpha_on)
+                        acc += w * wave_push(r - eval_pos[b, j], alpha_hat * inv_zeps[0], alpha_on, table, inv_delta)
                 else:
-                    acc += w * wave_push(r - hist[b, j, slot], alpha_hat * inv_zeps[lag], alpha_on)
+                    acc += w * wave_push(r - hist[b, j, slot], alpha_hat * inv_zeps[lag], alpha_on, table, inv_delta)
                 decay *= step_decay
                 slot -= m
                 if slot < 0:
@@ -145,6 +175,8 @@ def advance_heun(
     inv_zeps: wp.array(dtype=wp.float64),
     speed_limit: wp.float64,
     split_halfwidth: wp.float64,
+    table: wp.array(dtype=wp.vec4d),
+    inv_delta: wp.float64,
 ):
     """Advance trajectory b by n_steps modified-Euler (Heun) steps from absolute step step0.
 
@@ -166,7 +198,7 @@ def advance_heun(
     for n in range(step0, step0 + n_steps):
         for i in range(n_drop):
             f = beta * history_force(b, i, pos[b, i], pos, hist, n, n_drop, tier_start, tier_stride,
-                                     n_last, corr, dt, inv_zeps, alpha_hat, alpha_on)
+                                     n_last, corr, dt, inv_zeps, alpha_hat, alpha_on, table, inv_delta)
             acc = (f - vel[b, i]) * inv_kappa
             force0[b, i] = acc
             pos_pred[b, i] = pos[b, i] + dt * vel[b, i]
@@ -176,7 +208,7 @@ def advance_heun(
         bad = int(0)
         for i in range(n_drop):
             f = beta * history_force(b, i, pos_pred[b, i], pos_pred, hist, n + 1, n_drop, tier_start,
-                                     tier_stride, n_last, corr, dt, inv_zeps, alpha_hat, alpha_on)
+                                     tier_stride, n_last, corr, dt, inv_zeps, alpha_hat, alpha_on, table, inv_delta)
             acc = (f - vel_pred[b, i]) * inv_kappa
             v_new = vel[b, i] + half_dt * (force0[b, i] + acc)
             pos[b, i] = pos[b, i] + half_dt * (vel[b, i] + vel_pred[b, i])
@@ -199,3 +231,29 @@ def advance_heun(
                         for k in range(cap):
                             p = hist[b, i, k]
                             hist[b, i, k] = wp.vec2d(x + x - p[0], p[1])
+
+
+@wp.kernel
+def evaluate_force(
+    pos: wp.array2d(dtype=wp.vec2d),
+    hist: wp.array3d(dtype=wp.vec2d),
+    step: int,
+    beta: wp.float64,
+    alpha_hat: wp.float64,
+    tier_start: wp.array(dtype=int),
+    tier_stride: wp.array(dtype=int),
+    n_last: int,
+    corr: wp.array(dtype=wp.float64),
+    dt: wp.float64,
+    inv_zeps: wp.array(dtype=wp.float64),
+    table: wp.array(dtype=wp.vec4d),
+    inv_delta: wp.float64,
+    force: wp.array2d(dtype=wp.vec2d),
+):
+    """Wave force F = -beta grad h on every droplet at its position now (absolute step ``step``)."""
+    b, i = wp.tid()
+    alpha_on = int(0)
+    if alpha_hat > wp.float64(0.0):
+        alpha_on = 1
+    force[b, i] = beta * history_force(b, i, pos[b, i], pos, hist, step, pos.shape[1], tier_start, tier_stride,
+                                       n_last, corr, dt, inv_zeps, alpha_hat, alpha_on, table, inv_delta)

@@ -1,0 +1,184 @@
+"""Benchmark: ``python -m hom.bench``.
+
+Times the engine on a HOM launch at point-C-like parameters (64 trajectories, every core) with
+the brute-force history sum and with the tiered sum, and the plain-numpy reference of
+tests/reference.py at the same dt and history window, all in one run. Reports the median of
+repeats: trajectories/s (for a t = 250 run), per core, history terms/s, the share of wall time
+spent in the step kernel, the ratio to numpy, and the CPU's physical ceiling in terms/s.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import json
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from hom.engine import Ensemble, Numerics, default_threads, init_warp
+from hom.launch import hom_launch
+from hom.params import PAPER_POINTS, from_bath
+
+#: Flops of one history term, counted from kernels/walker.py and kernels/bessel.py: difference
+#: and rho^2 (5), the Bessel pair (x <= 8: two degree-14 Clenshaw sums, ~90; x > 8: four
+#: degree-10 sums ~120 plus sqrt, division, sin, cos), the alpha_hat factor (exp + 5), weight
+#: and accumulation (6). sqrt/exp/sin/cos/division counted as 20 flops each. About 160.
+FLOPS_PER_TERM = 160.0
+#: AVX2 + FMA: 2 FMA pipes x 4 doubles x 2 flops per cycle and core.
+FLOPS_PER_CYCLE = 16.0
+
+
+def cpu_peak_flops(cores: int) -> tuple[float, str]:
+    mhz = None
+    name = "unknown CPU"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("cpu MHz") and mhz is None:
+                mhz = float(line.split(":")[1])
+            if line.startswith("model name"):
+                name = line.split(":")[1].strip()
+    except OSError:
+        pass
+    mhz = mhz or 2500.0
+    return cores * mhz * 1e6 * FLOPS_PER_CYCLE, f"{name}, {cores} core(s) at {mhz:.0f} MHz"
+
+
+def _load_reference():
+    path = Path(__file__).resolve().parents[1] / "tests" / "reference.py"
+    if not path.exists():
+        return None
+    spec = importlib.util.spec_from_file_location("hom_bench_reference", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def _launch(n_traj: int):
+    bp = from_bath(**PAPER_POINTS["C"], drag=0.17)
+    p = bp.params
+    # 1 lambda_F path difference; start close to the crossing so the droplets interact
+    pos, vel = hom_launch(2 * np.pi, p.speed, d_hat=bp.d_hat, seed=0, realisations=np.arange(n_traj))
+    return p, pos * 0.15, vel
+
+
+def time_engine(p, pos, vel, numerics: Numerics, *, steps: int, threads: int, device: str, repeats: int):
+    """Median wall time of ``steps`` steps, kernel share, and terms per step and trajectory."""
+    init_warp(device)
+    bounds = np.linspace(0, len(pos), threads + 1).astype(int)
+    from concurrent.futures import ThreadPoolExecutor
+
+    walls, kernel = [], []
+    ens_list = None
+    for _ in range(repeats + 1):  # the first repeat warms caches and is dropped
+        t0 = time.perf_counter()
+        ens_list = [Ensemble(p, pos[a:b], vel[a:b], numerics=numerics, device=device)
+                    for a, b in zip(bounds[:-1], bounds[1:])]
+        k_times = []
+
+        def run(ens):
+            t = time.perf_counter()
+            ens.advance(steps)
+            import warp as wp
+
+            wp.synchronize_device(device)
+            k_times.append(time.perf_counter() - t)
+            return ens.state()
+
+        with ThreadPoolExecutor(max_workers=threads) as pool:
+            list(pool.map(run, ens_list))
+        walls.append(time.perf_counter() - t0)
+        kernel.append(max(k_times))
+    plan = ens_list[0].plan
+    terms = 2 * p_drop(pos) ** 2 * plan.terms_per_source
+    return statistics.median(walls[1:]), statistics.median(kernel[1:]) / statistics.median(walls[1:]), terms, plan
+
+
+def p_drop(pos) -> int:
+    return pos.shape[1]
+
+
+def time_reference(ref_mod, p, pos, vel, numerics: Numerics, *, steps: int, repeats: int) -> float:
+    walls = []
+    for _ in range(repeats):
+        w = ref_mod.ReferenceWalkers(p.kappa, p.beta, p.alpha_hat, p.memory, pos, vel,
+                                     dt=numerics.dt, window=numerics.history)
+        t = time.perf_counter()
+        w.run(steps)
+        walls.append(time.perf_counter() - t)
+    return statistics.median(walls)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m hom.bench", description=__doc__.splitlines()[0])
+    ap.add_argument("--trajectories", type=int, default=64)
+    ap.add_argument("--steps", type=int, default=320, help="engine steps per repeat")
+    ap.add_argument("--reference-steps", type=int, default=6)
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--device", default="cpu")
+    ap.add_argument("--threads", type=int, default=None)
+    ap.add_argument("--dt", type=float, default=Numerics().dt)
+    ap.add_argument("--history", type=float, default=Numerics().history)
+    ap.add_argument("--no-reference", action="store_true")
+    ap.add_argument("--json", type=Path, default=None, help="also write the numbers here")
+    args = ap.parse_args(argv)
+    threads = args.threads or (default_threads() if args.device == "cpu" else 1)
+    p, pos, vel = _launch(args.trajectories)
+    t_end = 250.0
+    results = {"device": args.device, "threads": threads, "trajectories": args.trajectories,
+               "dt": args.dt, "history": args.history, "params": p.as_dict()}
+    peak, cpu = cpu_peak_flops(threads)
+    results["cpu"] = cpu
+    ceiling = peak / FLOPS_PER_TERM
+    print(f"hom.bench: point C (kappa={p.kappa:.3f}, beta={p.beta:.3f}, alpha_hat={p.alpha_hat:.4f}), "
+          f"{args.trajectories} trajectories, dt={args.dt:g}, history={args.history:g}, "
+          f"device={args.device}, threads={threads}")
+    rows = {}
+    for label, tiers, bessel in (("brute", "brute", "exact"), ("tiered", "auto", "table")):
+        num = Numerics(dt=args.dt, history=args.history, tiers=tiers, bessel=bessel)
+        wall, share, terms, plan = time_engine(p, pos, vel, num, steps=args.steps, threads=threads,
+                                               device=args.device, repeats=args.repeats)
+        per_traj_step = wall / (args.steps * args.trajectories)
+        traj_per_s = 1.0 / (per_traj_step * t_end / args.dt)
+        terms_per_s = terms / per_traj_step
+        rows[label] = dict(wall_s=wall, kernel_share=share, terms_per_traj_step=terms,
+                           traj_step_s=per_traj_step, trajectories_per_s_t250=traj_per_s,
+                           trajectories_per_s_per_core=traj_per_s / threads, terms_per_s=terms_per_s,
+                           ceiling_fraction=terms_per_s / ceiling if args.device == "cpu" else None,
+                           plan=plan.describe())
+    ref_mod = None if args.no_reference else _load_reference()
+    if ref_mod is not None:
+        num = Numerics(dt=args.dt, history=args.history)
+        wall = time_reference(ref_mod, p, pos, vel, num, steps=args.reference_steps, repeats=args.repeats)
+        ref_traj_step = wall / (args.reference_steps * args.trajectories)
+        rows["numpy"] = dict(wall_s=wall, traj_step_s=ref_traj_step,
+                             trajectories_per_s_t250=1.0 / (ref_traj_step * t_end / args.dt),
+                             terms_per_s=rows["brute"]["terms_per_traj_step"] / ref_traj_step)
+        for label in ("brute", "tiered"):
+            rows[label]["ratio_to_numpy"] = ref_traj_step / rows[label]["traj_step_s"]
+    results["rows"] = rows
+    results["ceiling_terms_per_s"] = ceiling
+    print(f"{'path':8s} {'traj/s (t=250)':>15s} {'per core':>10s} {'terms/s':>10s} {'terms/step':>11s} "
+          f"{'kernel %':>9s} {'x numpy':>8s} {'of ceiling':>10s}")
+    for label, r in rows.items():
+        ratio = r.get("ratio_to_numpy")
+        frac = r.get("ceiling_fraction")
+        print(f"{label:8s} {r['trajectories_per_s_t250']:15.4g} "
+              f"{r.get('trajectories_per_s_per_core', float('nan')):10.4g} {r['terms_per_s']:10.3g} "
+              f"{r.get('terms_per_traj_step', float('nan')):11.0f} "
+              f"{100 * r.get('kernel_share', float('nan')):9.1f} "
+              f"{(ratio if ratio else float('nan')):8.1f} "
+              f"{(100 * frac if frac else float('nan')):9.2f}%")
+    print(f"ceiling: {ceiling:.3g} terms/s = {peak:.3g} flop/s ({cpu}) / {FLOPS_PER_TERM:.0f} flop per term")
+    for label in ("brute", "tiered"):
+        print(f"{label} plan: {rows[label]['plan']}")
+    if args.json:
+        args.json.write_text(json.dumps(results, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

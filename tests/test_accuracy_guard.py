@@ -1,0 +1,55 @@
+"""The tiered history sum and the Bessel table against the brute-force sum they replace."""
+
+import numpy as np
+import pytest
+
+from hom.engine import Ensemble, Numerics
+from hom.launch import hom_launch
+from hom.params import PAPER_POINTS, from_bath
+
+BRUTE = Numerics(tiers="brute", bessel="exact")
+
+
+def _max_relative_force_error(params, pos, vel, *, checks, every, candidates):
+    # the stored history is the brute-force run's; each candidate sums the same history
+    ens = Ensemble(params, pos, vel, numerics=Numerics(tiers="brute", bessel="exact", history=BRUTE.history + 1))
+    worst = {c: 0.0 for c in candidates}
+    min_sep = np.inf
+    for _ in range(checks):
+        ens.advance(int(round(every / BRUTE.dt)))
+        reference = ens.force(BRUTE)
+        norm = np.linalg.norm(reference, axis=-1)
+        for c in candidates:
+            err = np.linalg.norm(ens.force(c) - reference, axis=-1) / norm
+            worst[c] = max(worst[c], float(err.max()))
+        p, _, _ = ens.state()
+        min_sep = min(min_sep, float(np.linalg.norm(p[:, 0] - p[:, 1], axis=-1).min()))
+    return worst, min_sep
+
+
+@pytest.mark.parametrize("point", ["C", "D", "F"])
+def test_default_quadrature_within_1e6_of_brute_force_through_encounters(point):
+    bp = from_bath(**PAPER_POINTS[point], drag=0.17)
+    p = bp.params
+    taus = np.linspace(0.0, 18.0, 6)
+    pos, vel = [], []
+    for k, tau in enumerate(taus):
+        a, b = hom_launch(tau, p.speed, d_hat=bp.d_hat, seed=11, realisations=np.arange(2 * k, 2 * k + 2))
+        pos.append(a * 0.12)  # start 12 from the crossing: the encounter happens in the run
+        vel.append(b)
+    pos, vel = np.concatenate(pos), np.concatenate(vel)
+    default = Numerics()
+    worst, min_sep = _max_relative_force_error(p, pos, vel, checks=8, every=3.0,
+                                               candidates=[default, Numerics(bessel="exact")])
+    assert min_sep < 8.0  # the droplets did meet
+    assert worst[default] <= 1e-6, worst
+    assert worst[Numerics(bessel="exact")] <= 1e-6, worst
+
+
+def test_bessel_table_alone_is_far_more_accurate():
+    bp = from_bath(**PAPER_POINTS["C"], drag=0.17)
+    p = bp.params
+    pos, vel = hom_launch(6.0, p.speed, d_hat=bp.d_hat, seed=2, realisations=np.arange(4))
+    worst, _ = _max_relative_force_error(p, pos * 0.1, vel, checks=4, every=3.0,
+                                         candidates=[Numerics(tiers="brute", bessel="table")])
+    assert max(worst.values()) <= 1e-8
