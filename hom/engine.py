@@ -41,16 +41,18 @@ _LOADED: set[str] = set()
 
 def init_warp(device: str = "cpu") -> None:
     """Initialise Warp and compile the walker kernels once, in the calling (main) thread."""
-    from kernels import walker
-
     with _INIT_LOCK:
         if device in _LOADED:
             return
         wp.config.quiet = True
+        if hasattr(wp, "LOG_WARNING"):  # Warp >= 1.12 reads log_level instead of quiet
+            wp.config.log_level = wp.LOG_ERROR if hasattr(wp, "LOG_ERROR") else wp.LOG_WARNING
         cache = os.environ.get("HOM_KERNEL_CACHE")
         if cache:  # CI gives a versioned path; it must be set before the first wp.init()
             wp.config.kernel_cache_dir = cache
         wp.init()
+        from kernels import walker
+
         try:
             wp.get_device(device)
         except Exception:

@@ -1,0 +1,3 @@
+from hom.sweep import main
+
+raise SystemExit(main())

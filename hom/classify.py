@@ -1,0 +1,169 @@
+"""Outcome classes from the late-time motion of a droplet pair (model.md section 5).
+
+Works on a window of samples at the end of a run: positions and velocities
+[trajectory, droplet = 2, time, 2] in 1/k_F and 1/(k_F T_F M_e). Every feature is symmetric
+under swapping the droplets, so the label never depends on which one is called 1.
+
+Decision rules (thresholds are the named constants below, in model units, lambda_F = 2 pi):
+
+1. Separation d(t) = |r1 - r2| above UNBOUND_SEPARATION (30) at the end and growing: uncorrelated.
+2. A pair whose separation stays below UNBOUND_SEPARATION is bound; its centre of mass (COM)
+   decides the family:
+   * COM nearly at rest (mean COM speed < ORBIT_COM_FRACTION of the droplets' speed): orbit,
+     small if mean d < ORBIT_SPLIT (1.3 lambda_F), else large.
+   * COM translating: the angle between the pair axis r2 - r1 and the COM velocity sorts
+     side-by-side pairs (|cos| < SIDE_BY_SIDE_COS: promenading) from one-behind-the-other pairs
+     (|cos| > IN_LINE_COS: chasing). Promenaders whose COM path stays on a straight line are
+     symmetric, otherwise asymmetric. Chasers whose COM heading turns by more than
+     CIRCULAR_TURN over the window are circular, otherwise straight.
+3. Anything else, or a window whose two halves disagree or whose mean separation drifts by more
+   than SETTLE_DRIFT, is unresolved: no label is forced.
+"""
+
+from __future__ import annotations
+
+import enum
+
+import numpy as np
+
+LAMBDA_F = 2.0 * np.pi
+UNBOUND_SEPARATION = 30.0
+ORBIT_COM_FRACTION = 0.25
+ORBIT_SPLIT = 1.3 * LAMBDA_F
+SIDE_BY_SIDE_COS = 0.5
+IN_LINE_COS = 0.8
+#: Promenaders are symmetric when the COM's RMS distance from its straight-line fit is below
+#: this fraction of the mean separation.
+STRAIGHT_COM_FRACTION = 0.02
+CIRCULAR_TURN = 0.5  # [rad] net turn of the COM heading over the window
+SETTLE_DRIFT = 0.05  # relative change of mean separation between the window's halves
+
+
+class Outcome(enum.IntEnum):
+    """Outcome classes, stored as these integer codes (CF flag_values)."""
+
+    UNCORRELATED = 0
+    PROMENADE_SYMMETRIC = 1
+    PROMENADE_ASYMMETRIC = 2
+    ORBIT_SMALL = 3
+    ORBIT_LARGE = 4
+    CHASE_CIRCULAR = 5
+    CHASE_STRAIGHT = 6
+    UNRESOLVED = 7
+
+    @property
+    def label(self) -> str:
+        return self.name.lower()
+
+
+BOUND = (
+    Outcome.PROMENADE_SYMMETRIC,
+    Outcome.PROMENADE_ASYMMETRIC,
+    Outcome.ORBIT_SMALL,
+    Outcome.ORBIT_LARGE,
+    Outcome.CHASE_CIRCULAR,
+    Outcome.CHASE_STRAIGHT,
+)
+
+
+def flag_attrs() -> dict:
+    return {
+        "flag_values": np.array([o.value for o in Outcome], dtype=np.int8),
+        "flag_meanings": " ".join(o.label for o in Outcome),
+    }
+
+
+def _line_deviation(points: np.ndarray) -> np.ndarray:
+    """RMS distance of points [n, time, 2] from their least-squares straight line."""
+    centred = points - points.mean(axis=1, keepdims=True)
+    cov = np.einsum("nti,ntj->nij", centred, centred) / points.shape[1]
+    smallest = np.linalg.eigvalsh(cov)[:, 0]
+    return np.sqrt(np.maximum(smallest, 0.0))
+
+
+def _heading_turn(vel: np.ndarray) -> np.ndarray:
+    """Net turning angle [rad] of the direction of velocities [n, time, 2]."""
+    angle = np.unwrap(np.arctan2(vel[..., 1], vel[..., 0]), axis=1)
+    return np.abs(angle[:, -1] - angle[:, 0])
+
+
+def _classify_window(pos: np.ndarray, vel: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Codes and mean separation for one window; pos, vel [n, 2, time, 2]."""
+    rel = pos[:, 1] - pos[:, 0]
+    d = np.linalg.norm(rel, axis=-1)
+    d_mean = d.mean(axis=1)
+    com = 0.5 * (pos[:, 0] + pos[:, 1])
+    com_vel = 0.5 * (vel[:, 0] + vel[:, 1])
+    com_speed = np.linalg.norm(com_vel, axis=-1).mean(axis=1)
+    drop_speed = 0.5 * (np.linalg.norm(vel[:, 0], axis=-1) + np.linalg.norm(vel[:, 1], axis=-1)).mean(axis=1)
+    heading = com_vel / np.maximum(np.linalg.norm(com_vel, axis=-1, keepdims=True), 1e-300)
+    axis = rel / np.maximum(d[..., None], 1e-300)
+    cos = np.abs(np.einsum("nti,nti->nt", heading, axis)).mean(axis=1)
+    straight = _line_deviation(com) < STRAIGHT_COM_FRACTION * d_mean
+    turning = _heading_turn(com_vel) > CIRCULAR_TURN
+
+    codes = np.full(len(d), Outcome.UNRESOLVED, dtype=np.int8)
+    growing = d[:, -1] > d[:, 0]
+    codes[(d[:, -1] > UNBOUND_SEPARATION) & growing] = Outcome.UNCORRELATED
+    bound = d.max(axis=1) < UNBOUND_SEPARATION
+    orbit = bound & (com_speed < ORBIT_COM_FRACTION * drop_speed)
+    codes[orbit & (d_mean < ORBIT_SPLIT)] = Outcome.ORBIT_SMALL
+    codes[orbit & (d_mean >= ORBIT_SPLIT)] = Outcome.ORBIT_LARGE
+    moving = bound & ~orbit
+    side = moving & (cos < SIDE_BY_SIDE_COS)
+    codes[side & straight] = Outcome.PROMENADE_SYMMETRIC
+    codes[side & ~straight] = Outcome.PROMENADE_ASYMMETRIC
+    in_line = moving & (cos > IN_LINE_COS)
+    codes[in_line & turning] = Outcome.CHASE_CIRCULAR
+    codes[in_line & ~turning] = Outcome.CHASE_STRAIGHT
+    return codes, d_mean
+
+
+def classify(pos, vel, *, status=None) -> dict[str, np.ndarray]:
+    """Classify pairs from late-time samples; see :func:`classify_batch` for the arrays.
+
+    Trajectories are classified one at a time, so a result never depends on the batch it came
+    in (numpy's reductions sum in an order that depends on the array's shape).
+    """
+    pos = np.asarray(pos, dtype=float)
+    vel = np.asarray(vel, dtype=float)
+    if pos.ndim != 4 or pos.shape[1] != 2 or pos.shape[-1] != 2 or pos.shape[2] < 8:
+        raise ValueError(f"classify needs [trajectory, 2, time>=8, 2] samples, got {pos.shape}")
+    status = np.zeros(len(pos), dtype=int) if status is None else np.asarray(status)
+    rows = [classify_batch(pos[k:k + 1], vel[k:k + 1], status=status[k:k + 1]) for k in range(len(pos))]
+    return {key: np.concatenate([r[key] for r in rows]) for key in rows[0]} if rows else {}
+
+
+def classify_batch(pos, vel, *, status=None) -> dict[str, np.ndarray]:
+    """Classify pairs from late-time samples.
+
+    pos, vel: [trajectory, droplet = 2, time, 2], equally spaced samples covering the window.
+    status: optional [trajectory] integration status; non-zero (diverged) gives unresolved.
+    Returns outcome (int8 codes of :class:`Outcome`), mean_separation, min_separation,
+    max_separation [1/k_F] over the window, and settled (bool).
+    """
+    pos = np.asarray(pos, dtype=float)
+    vel = np.asarray(vel, dtype=float)
+    if pos.ndim != 4 or pos.shape[1] != 2 or pos.shape[-1] != 2 or pos.shape[2] < 8:
+        raise ValueError(f"classify needs [trajectory, 2, time>=8, 2] samples, got {pos.shape}")
+    codes, d_mean = _classify_window(pos, vel)
+    half = pos.shape[2] // 2
+    first, d_first = _classify_window(pos[:, :, :half], vel[:, :, :half])
+    second, d_second = _classify_window(pos[:, :, half:], vel[:, :, half:])
+    d = np.linalg.norm(pos[:, 1] - pos[:, 0], axis=-1)
+    bound = np.isin(codes, [o.value for o in BOUND])
+    drift = np.abs(d_second - d_first) / np.maximum(d_mean, 1e-300)
+    settled = np.where(bound, (first == second) & (first == codes) & (drift < SETTLE_DRIFT),
+                       codes == Outcome.UNCORRELATED)
+    codes = np.where(bound & ~settled, Outcome.UNRESOLVED, codes).astype(np.int8)
+    finite = np.all(np.isfinite(pos), axis=(1, 2, 3)) & np.all(np.isfinite(vel), axis=(1, 2, 3))
+    bad = ~finite if status is None else (~finite | (np.asarray(status) != 0))
+    codes[bad] = Outcome.UNRESOLVED
+    settled = settled & ~bad
+    return {
+        "outcome": codes,
+        "mean_separation": np.where(bad, np.nan, d.mean(axis=1)),
+        "min_separation": np.where(bad, np.nan, d.min(axis=1)),
+        "max_separation": np.where(bad, np.nan, d.max(axis=1)),
+        "settled": settled,
+    }

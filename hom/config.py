@@ -1,0 +1,322 @@
+"""Sweep configuration: a TOML file, validated against :data:`SCHEMA` (documented in README).
+
+Each key has a type, a unit, an allowed range and a default; unknown keys are errors. Parameter
+points come either from bath inputs (d_hat or diameter_mm, gamma_ratio, drag, a_A, alpha_model)
+or directly as (kappa, beta, alpha_hat, memory).
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import math
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from hom.errors import ConfigError, HomError
+from hom.params import AlphaModel, ModelParams, from_bath
+
+PRESET_DIR = Path(__file__).resolve().parents[1] / "data" / "presets"
+LAMBDA_F = 2.0 * math.pi
+
+
+@dataclass(frozen=True)
+class Key:
+    kind: type | tuple
+    default: object
+    unit: str
+    allowed: str
+    doc: str
+    lo: float | None = None
+    hi: float | None = None
+    choices: tuple | None = None
+
+
+_NUM = (int, float)
+
+#: Section -> key -> Key. ``points`` is a list of tables with the POINT keys.
+SCHEMA: dict[str, dict[str, Key]] = {
+    "": {
+        "title": Key(str, "hom sweep", "", "text", "title of the dataset"),
+        "seed": Key(int, 1, "", "integer >= 0", "seed of the launch jitter", 0, 2**63 - 1),
+        "experiment": Key(str, "hom", "", "hom, parallel", "hom: the paper's crossing launch; "
+                          "parallel: two walkers side by side (unbinding test)", choices=("hom", "parallel")),
+    },
+    "tau": {
+        "start": Key(_NUM, 0.0, "lambda_F", "[0, 15]", "first path difference", 0.0, 15.0),
+        "stop": Key(_NUM, 18.0 / LAMBDA_F, "lambda_F", "[0, 15]", "last path difference (inclusive)", 0.0, 15.0),
+        "count": Key(int, 19, "", "[1, 10000]", "number of path differences", 1, 10000),
+        "values": Key(list, None, "lambda_F", "list of numbers in [0, 15]", "explicit path differences "
+                      "(replaces start/stop/count)"),
+    },
+    "run": {
+        "realisations": Key(int, 90, "", "[1, 1000000]", "jittered launches per (point, tau)", 1, 1_000_000),
+        "t_end": Key(_NUM, 250.0, "T_F M_e", "(0, 100000]", "end of each run", 0.0, 1e5),
+        "dt": Key(_NUM, 1.0 / 64.0, "T_F M_e", "(0, 0.5]", "time step", 0.0, 0.5),
+        "history": Key(_NUM, 20.0, "T_F M_e", "[1, 100]", "memory window of the history sum", 1.0, 100.0),
+        "tiers": Key(str, "auto", "", "auto, brute", "history quadrature (auto: tiered to tol)",
+                     choices=("auto", "brute")),
+        "tol": Key(_NUM, 5e-7, "", "[1e-14, 1e-2]", "target relative force error of auto tiers", 1e-14, 1e-2),
+        "bessel": Key(str, "table", "", "table, exact", "Bessel functions in the history sum",
+                      choices=("table", "exact")),
+        "device": Key(str, "cpu", "", "cpu, cuda:N", "Warp device"),
+    },
+    "launch": {
+        "r1": Key(_NUM, 100.0, "1/k_F", "(0, 10000]", "start distance of droplet 1", 0.0, 1e4),
+        "angle_deg": Key(_NUM, 90.0, "degree", "(0, 180)", "angle between the two paths", 0.0, 180.0),
+        "jitter": Key(bool, True, "", "true, false", "jitter start points in a disk of diameter d_hat"),
+        "separation": Key(_NUM, 1.2, "lambda_F", "(0, 20]", "parallel experiment: initial distance", 0.0, 20.0),
+    },
+    "splitter": {
+        "enabled": Key(bool, False, "", "true, false", "the ad hoc beam splitter (model.md section 4)"),
+        "halfwidth": Key(_NUM, 0.5, "lambda_F", "(0, 10]", "half width of the strip |x| < halfwidth", 0.0, 10.0),
+    },
+    "classify": {
+        "window": Key(_NUM, 60.0, "T_F M_e", "(0, t_end]", "late-time window read by the classifier", 0.0, 1e5),
+        "sample_every": Key(_NUM, 0.25, "T_F M_e", "(0, window/8]", "sampling of the window", 0.0, 1e4),
+    },
+    "output": {
+        "chunk_size": Key(int, 30, "", "[1, 100000]", "realisations per chunk (unit of work and of resume)", 1, 100000),
+        "save_trajectories": Key(bool, False, "", "true, false", "store whole trajectories"),
+        "trajectory_every": Key(_NUM, 1.0, "T_F M_e", "(0, t_end]", "sampling of saved trajectories", 0.0, 1e5),
+    },
+}
+
+POINT: dict[str, Key] = {
+    "name": Key(str, None, "", "text", "label of the point (e.g. A)"),
+    "d_hat": Key(_NUM, None, "1", "(0, 1]", "droplet diameter / lambda_F", 0.0, 1.0),
+    "diameter_mm": Key(_NUM, None, "mm", "(0, 5]", "droplet diameter (instead of d_hat)", 0.0, 5.0),
+    "gamma_ratio": Key(_NUM, None, "1", "(0, 1)", "forcing Gamma = gamma / gamma_F", 0.0, 1.0),
+    "drag": Key(_NUM, 0.17, "1", "(0, 10]", "drag coefficient C", 0.0, 10.0),
+    "a_A": Key(_NUM, math.sqrt(2.0), "1", "(0, 100]", "wave amplitude prefactor (uncertain)", 0.0, 100.0),
+    "alpha_model": Key(str, "growth_rate", "", ", ".join(m.value for m in AlphaModel), "spatial damping model",
+                       choices=tuple(m.value for m in AlphaModel)),
+    "kappa": Key(_NUM, None, "T_F M_e", "(0, 1e6]", "direct: mass / drag", 0.0, 1e6),
+    "beta": Key(_NUM, None, "1", "(0, 1e4]", "direct: wave-force strength", 0.0, 1e4),
+    "alpha_hat": Key(_NUM, None, "1", "[0, 10]", "direct: spatial damping", 0.0, 10.0),
+    "memory": Key(_NUM, None, "1", "(1, 1e6]", "direct: memory M_e", 1.0, 1e6),
+    "d_hat_jitter": Key(_NUM, None, "1", "(0, 1]", "direct points: jitter disk diameter / lambda_F "
+                        "(default 0.19)", 0.0, 1.0),
+}
+BATH_KEYS = ("d_hat", "diameter_mm", "gamma_ratio", "drag", "a_A", "alpha_model")
+DIRECT_KEYS = ("kappa", "beta", "alpha_hat", "memory")
+
+
+def _check_value(where: str, key: Key, value):
+    if key.kind is bool or (isinstance(key.kind, type) and key.kind is bool):
+        if not isinstance(value, bool):
+            raise ConfigError(f"{where} must be true or false, got {value!r}")
+        return value
+    if key.kind is list:
+        if not isinstance(value, list) or not value:
+            raise ConfigError(f"{where} must be a non-empty list; allowed {key.allowed}")
+        return value
+    if isinstance(value, bool) or not isinstance(value, key.kind):
+        kind = "an integer" if key.kind is int else ("a number" if key.kind == _NUM else "text")
+        raise ConfigError(f"{where} must be {kind}, got {value!r}; allowed {key.allowed}")
+    if key.choices is not None and value not in key.choices:
+        raise ConfigError(f"{where} = {value!r} is not allowed; allowed: {key.allowed}")
+    if key.lo is not None:
+        v = float(value)
+        closed_lo = key.kind is int or key.allowed.startswith("[")
+        closed_hi = key.kind is int or key.allowed.endswith("]")
+        lo_ok = v >= key.lo if closed_lo else v > key.lo
+        hi_ok = v <= key.hi if closed_hi else v < key.hi
+        if not (math.isfinite(v) and lo_ok and hi_ok):
+            raise ConfigError(f"{where} = {value!r} is out of range; allowed {key.allowed}")
+    return float(value) if key.kind == _NUM else value
+
+
+def _merge_section(name: str, given: dict) -> dict:
+    schema = SCHEMA[name]
+    out = {k: copy.deepcopy(v.default) for k, v in schema.items()}
+    for k, v in given.items():
+        if k not in schema:
+            raise ConfigError(f"unknown key {(name + '.' if name else '') + k!r}; allowed: {', '.join(schema)}")
+        out[k] = _check_value((name + "." if name else "") + k, schema[k], v) if v is not None else None
+    return out
+
+
+def _resolve_point(k: int, given: dict) -> dict:
+    if not isinstance(given, dict):
+        raise ConfigError(f"points[{k}] must be a table")
+    out = {}
+    for key, v in given.items():
+        if key not in POINT:
+            raise ConfigError(f"unknown key 'points[{k}].{key}'; allowed: {', '.join(POINT)}")
+        out[key] = _check_value(f"points[{k}].{key}", POINT[key], v)
+    out["name"] = out.get("name") or (chr(ord("A") + k) if k < 26 else f"P{k}")
+    direct = [key for key in DIRECT_KEYS if key in out]
+    bath = [key for key in ("d_hat", "diameter_mm", "gamma_ratio") if key in out]
+    where = f"points[{k}] ({out['name']})"
+    if direct and bath:
+        raise ConfigError(f"{where}: give bath inputs (d_hat, gamma_ratio, ...) or kappa/beta/alpha_hat/memory, not both")
+    if direct:
+        missing = [key for key in ("kappa", "beta") if key not in out]
+        if missing:
+            raise ConfigError(f"{where}: direct points need {', '.join(missing)}")
+        params = ModelParams(kappa=out["kappa"], beta=out["beta"], alpha_hat=out.get("alpha_hat", 0.0),
+                             memory=out.get("memory", 10.0))
+        resolved = {"name": out["name"], "source": "direct", "d_hat": out.get("d_hat_jitter", 0.19),
+                    "diameter_mm": math.nan, "gamma_ratio": math.nan, "drag": math.nan, "a_A": math.nan,
+                    "alpha_model": "given"}
+    else:
+        if "gamma_ratio" not in out:
+            raise ConfigError(f"{where}: gamma_ratio is required (or give kappa and beta directly)")
+        if ("d_hat" in out) == ("diameter_mm" in out):
+            raise ConfigError(f"{where}: give exactly one of d_hat or diameter_mm")
+        kw = {key: out.get(key, POINT[key].default) for key in ("gamma_ratio", "drag", "a_A", "alpha_model")}
+        size = {"d_hat": out["d_hat"]} if "d_hat" in out else {"diameter_mm": out["diameter_mm"]}
+        bp = from_bath(**size, **kw)
+        params = bp.params
+        resolved = {"name": out["name"], "source": "bath", "d_hat": bp.d_hat, "diameter_mm": bp.diameter_mm,
+                    "gamma_ratio": bp.gamma_ratio, "drag": bp.drag, "a_A": bp.a_A,
+                    "alpha_model": bp.alpha_model.value}
+    params.require_walking(where)
+    resolved.update(params.as_dict())
+    resolved["speed"] = params.speed
+    return resolved
+
+
+@dataclass(frozen=True)
+class SweepConfig:
+    """A resolved, validated sweep: every default filled in, every point's parameters derived."""
+
+    data: dict
+
+    @property
+    def points(self) -> list[dict]:
+        return self.data["points"]
+
+    @property
+    def taus(self) -> np.ndarray:
+        """Path differences [lambda_F]."""
+        return np.asarray(self.data["tau"]["resolved"], dtype=float)
+
+    def section(self, name: str) -> dict:
+        return self.data[name]
+
+    def to_json(self) -> str:
+        return json.dumps(self.data, sort_keys=True, default=_json_default)
+
+    def with_overrides(self, **sections) -> SweepConfig:
+        raw = json.loads(json.dumps(self.data["raw"]))
+        for section, values in sections.items():
+            if section == "":
+                raw.update(values)
+            else:
+                raw.setdefault(section, {}).update(values)
+        return resolve(raw)
+
+
+def _json_default(o):
+    if isinstance(o, np.generic):
+        return o.item()
+    raise TypeError(type(o))
+
+
+def resolve(raw: dict) -> SweepConfig:
+    """Validate a parsed TOML document and fill in every default."""
+    if not isinstance(raw, dict):
+        raise ConfigError("config must be a TOML table")
+    raw = copy.deepcopy(raw)
+    known = set(SCHEMA) | {"points"}
+    top = {}
+    for k, v in raw.items():
+        if isinstance(v, dict) and k in SCHEMA and k != "":
+            continue
+        if k == "points":
+            continue
+        if k not in SCHEMA[""]:
+            raise ConfigError(f"unknown key {k!r}; allowed: {', '.join(sorted(known - {''}) + list(SCHEMA['']))}")
+        top[k] = v
+    data = {"raw": raw, **_merge_section("", top)}
+    for name in SCHEMA:
+        if name:
+            section = raw.get(name, {})
+            if not isinstance(section, dict):
+                raise ConfigError(f"{name} must be a table")
+            data[name] = _merge_section(name, section)
+    points = raw.get("points")
+    if not isinstance(points, list) or not points:
+        raise ConfigError("points: at least one [[points]] table is required")
+    data["points"] = [_resolve_point(k, p) for k, p in enumerate(points)]
+    names = [p["name"] for p in data["points"]]
+    if len(set(names)) != len(names):
+        raise ConfigError(f"points: names must be unique, got {names}")
+    tau = data["tau"]
+    if tau["values"] is not None:
+        values = []
+        for v in tau["values"]:
+            if isinstance(v, bool) or not isinstance(v, _NUM) or not (0.0 <= v <= 15.0):
+                raise ConfigError(f"tau.values: {v!r} is out of range; allowed numbers in [0, 15]")
+            values.append(float(v))
+        tau["resolved"] = values
+    else:
+        if tau["stop"] < tau["start"]:
+            raise ConfigError(f"tau.stop = {tau['stop']} is out of range; allowed >= tau.start = {tau['start']}")
+        tau["resolved"] = np.linspace(tau["start"], tau["stop"], tau["count"]).tolist()
+    run, launch, cls = data["run"], data["launch"], data["classify"]
+    if not (run["device"] == "cpu" or run["device"].startswith("cuda")):
+        raise ConfigError(f"run.device = {run['device']!r} is not allowed; allowed: cpu, cuda:N")
+    n_steps = run["t_end"] / run["dt"]
+    if abs(n_steps - round(n_steps)) > 1e-6:
+        raise ConfigError(f"run.t_end = {run['t_end']} must be a multiple of run.dt = {run['dt']}")
+    if cls["window"] > run["t_end"]:
+        raise ConfigError(f"classify.window = {cls['window']} is out of range; allowed (0, t_end = {run['t_end']}]")
+    if cls["sample_every"] > cls["window"] / 8:
+        raise ConfigError(f"classify.sample_every = {cls['sample_every']} is out of range; allowed (0, window/8]")
+    if max(tau["resolved"]) * LAMBDA_F >= launch["r1"]:
+        raise ConfigError(f"tau: largest value {max(tau['resolved'])} lambda_F must be below launch.r1 = {launch['r1']} 1/k_F")
+    return SweepConfig(data)
+
+
+def load(path: str | Path) -> SweepConfig:
+    """Read and resolve a TOML config; every failure is a one-line ConfigError."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except FileNotFoundError:
+        raise ConfigError(f"config file {str(path)!r} not found") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ConfigError(f"config file {str(path)!r} cannot be read: {exc.__class__.__name__}") from None
+    try:
+        raw = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"config file {str(path)!r} is not valid TOML: {exc}") from None
+    try:
+        return resolve(raw)
+    except HomError as exc:
+        raise ConfigError(f"{path.name}: {exc}") from None
+
+
+def preset_names() -> list[str]:
+    return sorted(p.stem for p in PRESET_DIR.glob("*.toml"))
+
+
+def load_preset(name: str) -> SweepConfig:
+    path = PRESET_DIR / f"{name}.toml"
+    if not path.exists():
+        raise ConfigError(f"unknown preset {name!r}; allowed: {', '.join(preset_names())}")
+    return load(path)
+
+
+def schema_markdown() -> str:
+    """The README table of every key."""
+    lines = ["| key | type | unit | allowed | default | meaning |", "|---|---|---|---|---|---|"]
+
+    def kind(k: Key) -> str:
+        return {int: "integer", bool: "boolean", str: "string", list: "list"}.get(k.kind, "number")
+
+    for section, keys in SCHEMA.items():
+        for name, k in keys.items():
+            full = f"{section}.{name}" if section else name
+            default = "—" if k.default is None else (f"{k.default:.6g}" if isinstance(k.default, float) else str(k.default).lower() if isinstance(k.default, bool) else str(k.default))
+            lines.append(f"| `{full}` | {kind(k)} | {k.unit} | {k.allowed} | {default} | {k.doc} |")
+    for name, k in POINT.items():
+        default = "—" if k.default is None else (f"{k.default:.6g}" if isinstance(k.default, float) else str(k.default))
+        lines.append(f"| `points[].{name}` | {kind(k)} | {k.unit} | {k.allowed} | {default} | {k.doc} |")
+    return "\n".join(lines)

@@ -1,0 +1,483 @@
+"""Sweeps over points x tau x realisations: ``python -m hom.sweep``.
+
+Work is cut into chunks (one point, one tau, a block of realisations). A chunk's launches are
+seeded by global indices only, so any split, worker count or scheduler gives the same numbers.
+Finished chunks are saved to ``OUT.parts/`` as they complete; ``--resume`` computes only what is
+missing, and the final netCDF is written atomically (temporary file, then rename).
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime as _dt
+import hashlib
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from hom import __version__
+from hom.classify import classify, flag_attrs
+from hom.config import LAMBDA_F, SweepConfig, load, load_preset, preset_names
+from hom.errors import ConfigError, HomError
+from hom.params import ModelParams
+
+REFERENCE = ("R. N. Valani, A. C. Slim and T. Simula, Hong-Ou-Mandel-like two-droplet correlations, "
+             "Chaos 29, 031102 (2019)")
+
+
+@dataclass(frozen=True)
+class Chunk:
+    point: int
+    tau: int
+    start: int
+    stop: int
+
+    @property
+    def key(self) -> str:
+        return f"p{self.point:03d}-t{self.tau:04d}-r{self.start:07d}-{self.stop:07d}"
+
+    @property
+    def size(self) -> int:
+        return self.stop - self.start
+
+
+def plan_chunks(cfg: SweepConfig) -> list[Chunk]:
+    n_real = cfg.section("run")["realisations"]
+    size = cfg.section("output")["chunk_size"]
+    return [Chunk(p, t, a, min(a + size, n_real))
+            for p in range(len(cfg.points)) for t in range(len(cfg.taus)) for a in range(0, n_real, size)]
+
+
+def _params(point: dict) -> ModelParams:
+    return ModelParams(kappa=point["kappa"], beta=point["beta"], alpha_hat=point["alpha_hat"], memory=point["memory"])
+
+
+def _rng(seed: int, index: int, stream: int) -> np.random.Generator:
+    return np.random.default_rng([int(seed), int(index), int(stream)])
+
+
+def chunk_launch(cfg: SweepConfig, chunk: Chunk):
+    """Positions, velocities [n, 2, 2] and beam-splitter flips [n, 2] for a chunk."""
+    from hom.launch import TWO_PI, disk_jitter, hom_launch
+
+    point = cfg.points[chunk.point]
+    launch = cfg.section("launch")
+    seed = cfg.data["seed"]
+    index = np.arange(chunk.start, chunk.stop)
+    speed = point["speed"]
+    if cfg.data["experiment"] == "parallel":
+        half = 0.5 * launch["separation"] * LAMBDA_F
+        pos = np.broadcast_to(np.array([[-half, 0.0], [half, 0.0]]), (index.size, 2, 2)).copy()
+        vel = np.broadcast_to(np.array([[0.0, speed], [0.0, speed]]), (index.size, 2, 2)).copy()
+        if launch["jitter"]:
+            pos += disk_jitter(seed, index, 2, TWO_PI * point["d_hat"])
+    else:
+        tau = cfg.taus[chunk.tau] * LAMBDA_F
+        pos, vel = hom_launch(tau, speed, d_hat=point["d_hat"], seed=seed, realisations=index,
+                              r1=launch["r1"], angle_deg=launch["angle_deg"], jitter=launch["jitter"])
+    flips = np.zeros((index.size, 2), dtype=np.int32)
+    if cfg.section("splitter")["enabled"]:
+        for k, g in enumerate(index):
+            flips[k] = _rng(seed, g, 1).random(2) < 0.5
+    return pos, vel, flips
+
+
+def _marks(cfg: SweepConfig):
+    """Record steps: the classifier window and, if asked, the saved trajectory samples."""
+    run, cls, out = cfg.section("run"), cfg.section("classify"), cfg.section("output")
+    dt = run["dt"]
+    n_total = int(round(run["t_end"] / dt))
+    every = max(1, int(round(cls["sample_every"] / dt)))
+    first = n_total - every * int(math.floor(cls["window"] / (every * dt) + 1e-9))
+    window = list(range(first, n_total + 1, every))
+    traj = []
+    if out["save_trajectories"]:
+        t_every = max(1, int(round(out["trajectory_every"] / dt)))
+        traj = list(range(0, n_total + 1, t_every))
+        if traj[-1] != n_total:
+            traj.append(n_total)
+    marks = sorted(set(window) | set(traj))
+    return marks, window, traj
+
+
+def run_chunk(config_json: str, chunk: Chunk, threads: int | None = None) -> dict:
+    """Simulate and classify one chunk; returns plain numpy arrays (picklable, for dask)."""
+    from hom.config import resolve
+    from hom.engine import Numerics, run_batch
+
+    cfg = resolve(json.loads(config_json)["raw"])
+    run = cfg.section("run")
+    numerics = Numerics(dt=run["dt"], history=run["history"], tiers=run["tiers"], tol=run["tol"],
+                        bessel=run["bessel"])
+    params = _params(cfg.points[chunk.point])
+    pos0, vel0, flips = chunk_launch(cfg, chunk)
+    marks, window, traj = _marks(cfg)
+    splitter = cfg.section("splitter")
+    pos, vel, status = run_batch(params, pos0, vel0, t_end=run["t_end"], numerics=numerics, marks=marks,
+                                 device=run["device"], threads=threads, split_flip=flips,
+                                 split_halfwidth=splitter["halfwidth"] * LAMBDA_F if splitter["enabled"] else 0.0)
+    index = {m: k for k, m in enumerate(marks)}
+    w = [index[m] for m in window]
+    result = classify(pos[:, :, w], vel[:, :, w], status=status)
+    result["status"] = status.astype(np.int8)
+    result["final_position"] = pos[:, :, -1]
+    result["final_velocity"] = vel[:, :, -1]
+    if traj:
+        t = [index[m] for m in traj]
+        result["trajectory_position"] = pos[:, :, t]
+        result["trajectory_velocity"] = vel[:, :, t]
+    return result
+
+
+class PartStore:
+    """Finished chunks of one sweep, kept beside the output as ``OUT.parts/KEY.npz``."""
+
+    def __init__(self, out: Path, cfg: SweepConfig):
+        self.dir = Path(str(out) + ".parts")
+        self.digest = hashlib.sha256(cfg.to_json().encode()).hexdigest()
+
+    def exists(self) -> bool:
+        return self.dir.exists()
+
+    def open(self, *, resume: bool) -> None:
+        manifest = self.dir / "manifest.json"
+        if self.dir.exists():
+            if not resume:
+                raise ConfigError(f"{self.dir} holds an unfinished run; add --resume to continue it "
+                                  "(or delete that folder to start again)")
+            try:
+                found = json.loads(manifest.read_text())["config_sha256"]
+            except (OSError, ValueError, KeyError):
+                raise ConfigError(f"{self.dir} is not a hom parts folder (no readable manifest.json)") from None
+            if found != self.digest:
+                raise ConfigError(f"--resume: {self.dir} was made with a different config; "
+                                  "use the same config and seed, or delete that folder")
+            return
+        self.dir.mkdir(parents=True)
+        _atomic_write_text(manifest, json.dumps({"config_sha256": self.digest}))
+
+    def path(self, chunk: Chunk) -> Path:
+        return self.dir / f"{chunk.key}.npz"
+
+    def has(self, chunk: Chunk) -> bool:
+        return self.path(chunk).exists()
+
+    def save(self, chunk: Chunk, result: dict) -> None:
+        fd, tmp = tempfile.mkstemp(dir=self.dir, suffix=".tmp")
+        with os.fdopen(fd, "wb") as fh:
+            np.savez(fh, **result)
+        os.replace(tmp, self.path(chunk))
+
+    def load(self, chunk: Chunk) -> dict:
+        with np.load(self.path(chunk)) as data:
+            return {k: data[k] for k in data.files}
+
+    def remove(self) -> None:
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+
+def _atomic_write_text(path: Path, text: str) -> None:
+    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
+    with os.fdopen(fd, "w") as fh:
+        fh.write(text)
+    os.replace(tmp, path)
+
+
+def git_commit() -> str:
+    try:
+        out = subprocess.run(["git", "rev-parse", "HEAD"], cwd=Path(__file__).resolve().parents[1],
+                             capture_output=True, text=True, timeout=5)
+        return out.stdout.strip() or "unknown"
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+
+
+POINT_COORDS = {
+    "d_hat": ("1", "droplet diameter / Faraday wavelength"),
+    "diameter_mm": ("mm", "droplet diameter"),
+    "gamma_ratio": ("1", "forcing acceleration / Faraday threshold"),
+    "drag": ("1", "drag coefficient C"),
+    "a_A": ("1", "wave amplitude prefactor"),
+    "kappa": ("1", "dimensionless mass kappa"),
+    "beta": ("1", "wave-force strength beta"),
+    "alpha_hat": ("1", "spatial damping alpha_hat"),
+    "memory": ("1", "memory M_e"),
+    "speed": ("k_F^-1 (T_F M_e)^-1", "free walking speed V"),
+}
+
+
+def assemble(cfg: SweepConfig, parts: PartStore, chunks: list[Chunk], *, command: str = "") -> xr.Dataset:
+    """Gather every chunk into one Dataset with dims (point, tau, realisation[, droplet, time])."""
+    n_p, n_t, n_r = len(cfg.points), len(cfg.taus), cfg.section("run")["realisations"]
+    shape = (n_p, n_t, n_r)
+    outcome = np.full(shape, -1, dtype=np.int8)
+    arrays = {k: np.full(shape, np.nan) for k in ("mean_separation", "min_separation", "max_separation")}
+    settled = np.zeros(shape, dtype=np.int8)
+    status = np.zeros(shape, dtype=np.int8)
+    final_pos = np.full(shape + (2, 2), np.nan)
+    final_vel = np.full(shape + (2, 2), np.nan)
+    marks, _, traj = _marks(cfg)
+    dt = cfg.section("run")["dt"]
+    traj_pos = traj_vel = None
+    if traj:
+        traj_pos = np.full(shape + (2, len(traj), 2), np.nan)
+        traj_vel = np.full_like(traj_pos, np.nan)
+    for c in chunks:
+        r = parts.load(c)
+        sl = (c.point, c.tau, slice(c.start, c.stop))
+        outcome[sl] = r["outcome"]
+        for k in arrays:
+            arrays[k][sl] = r[k]
+        settled[sl] = r["settled"]
+        status[sl] = r["status"]
+        final_pos[sl] = r["final_position"]
+        final_vel[sl] = r["final_velocity"]
+        if traj:
+            traj_pos[sl] = r["trajectory_position"]
+            traj_vel[sl] = r["trajectory_velocity"]
+    dims = ("point", "tau", "realisation")
+    ddims = dims + ("droplet",)
+    length = "k_F^-1"
+    speed_u = "k_F^-1 (T_F M_e)^-1"
+    data_vars = {
+        "outcome": (dims, outcome, {"long_name": "late-time outcome class", "units": "1", **flag_attrs()}),
+        "settled": (dims, settled, {"long_name": "outcome settled over the classifier window", "units": "1",
+                                    "flag_values": np.array([0, 1], dtype=np.int8),
+                                    "flag_meanings": "unsettled settled"}),
+        "status": (dims, status, {"long_name": "integration status", "units": "1",
+                                  "flag_values": np.array([0, 1], dtype=np.int8), "flag_meanings": "ok diverged"}),
+        "mean_separation": (dims, arrays["mean_separation"], {"long_name": "mean droplet separation over the classifier window", "units": length}),
+        "min_separation": (dims, arrays["min_separation"], {"long_name": "least droplet separation over the classifier window", "units": length}),
+        "max_separation": (dims, arrays["max_separation"], {"long_name": "largest droplet separation over the classifier window", "units": length}),
+        "x_final": (ddims, final_pos[..., 0], {"long_name": "final x position", "units": length}),
+        "y_final": (ddims, final_pos[..., 1], {"long_name": "final y position", "units": length}),
+        "vx_final": (ddims, final_vel[..., 0], {"long_name": "final x velocity", "units": speed_u}),
+        "vy_final": (ddims, final_vel[..., 1], {"long_name": "final y velocity", "units": speed_u}),
+    }
+    coords = {
+        "point": ("point", np.arange(n_p), {"long_name": "parameter point index", "units": "1"}),
+        "point_name": ("point", np.array([p["name"] for p in cfg.points], dtype=object),
+                       {"long_name": "parameter point label", "units": "1"}),
+        "alpha_model": ("point", np.array([p["alpha_model"] for p in cfg.points], dtype=object),
+                        {"long_name": "spatial damping model", "units": "1"}),
+        "tau": ("tau", cfg.taus, {"long_name": "path difference r1 - r2", "units": "lambda_F"}),
+        "realisation": ("realisation", np.arange(n_r), {"long_name": "global realisation index", "units": "1"}),
+        "droplet": ("droplet", np.arange(2), {"long_name": "droplet index", "units": "1"}),
+    }
+    for k, (unit, name) in POINT_COORDS.items():
+        coords[k] = ("point", np.array([p[k] for p in cfg.points], dtype=float), {"long_name": name, "units": unit})
+    if traj:
+        tdims = ddims + ("time",)
+        coords["time"] = ("time", np.array(traj) * dt, {"long_name": "time", "units": "T_F M_e"})
+        data_vars.update({
+            "x": (tdims, traj_pos[..., 0], {"long_name": "droplet x position", "units": length}),
+            "y": (tdims, traj_pos[..., 1], {"long_name": "droplet y position", "units": length}),
+            "vx": (tdims, traj_vel[..., 0], {"long_name": "droplet x velocity", "units": speed_u}),
+            "vy": (tdims, traj_vel[..., 1], {"long_name": "droplet y velocity", "units": speed_u}),
+        })
+    import warp
+
+    now = _dt.datetime.now(_dt.timezone.utc).replace(microsecond=0).isoformat()
+    attrs = {
+        "Conventions": "CF-1.10",
+        "title": cfg.data["title"],
+        "institution": "hom",
+        "source": f"hom {__version__} (python -m hom.sweep), NVIDIA Warp {warp.config.version}",
+        "history": f"{now} {command or 'hom.sweep'}",
+        "references": REFERENCE,
+        "hom_version": __version__,
+        "warp_version": warp.config.version,
+        "git_commit": git_commit(),
+        "experiment": cfg.data["experiment"],
+        "config_json": cfg.to_json(),
+    }
+    return xr.Dataset(data_vars, coords=coords, attrs=attrs)
+
+
+def write_netcdf(ds: xr.Dataset, out: Path) -> None:
+    """Compressed netCDF4, written to a temporary file beside ``out`` and renamed into place."""
+    out = Path(out)
+    encoding = {name: {"zlib": True, "complevel": 4} for name in ds.data_vars}
+    fd, tmp = tempfile.mkstemp(dir=out.parent if str(out.parent) else ".", suffix=".nc.tmp")
+    os.close(fd)
+    try:
+        ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600 files; a shared dataset is readable
+        os.replace(tmp, out)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+        raise
+
+
+class _WarpInit:
+    """dask worker plugin: compile the kernels once in the worker before tasks use threads."""
+
+    def __init__(self, device: str):
+        self.device = device
+
+    def setup(self, worker=None):
+        from hom.engine import init_warp
+
+        init_warp(self.device)
+
+
+def run_sweep(cfg: SweepConfig, out, *, workers: int | None = None, scheduler: str | None = None,
+              resume: bool = False, progress: bool = True, threads: int | None = None,
+              command: str = "") -> Path:
+    """Run (or finish) a sweep and write its netCDF; returns the output path."""
+    from tqdm.auto import tqdm
+
+    out = Path(out)
+    if not out.parent.exists():
+        raise ConfigError(f"--out: folder {str(out.parent)!r} does not exist")
+    parts = PartStore(out, cfg)
+    parts.open(resume=resume)
+    chunks = plan_chunks(cfg)
+    todo = [c for c in chunks if not parts.has(c)]
+    total = sum(c.size for c in chunks)
+    bar = tqdm(total=total, initial=total - sum(c.size for c in todo), unit="traj", disable=not progress,
+               desc=out.name, smoothing=0.1, dynamic_ncols=True, file=sys.stderr)
+    config_json = cfg.to_json()
+    device = cfg.section("run")["device"]
+    try:
+        if scheduler or workers:
+            _run_dask(config_json, todo, parts, bar, workers=workers, scheduler=scheduler, device=device)
+        else:
+            from hom.engine import init_warp
+
+            init_warp(device)
+            for c in todo:
+                parts.save(c, run_chunk(config_json, c, threads))
+                bar.update(c.size)
+    finally:
+        bar.close()
+    ds = assemble(cfg, parts, chunks, command=command)
+    write_netcdf(ds, out)
+    parts.remove()
+    return out
+
+
+def _run_dask(config_json, todo, parts, bar, *, workers, scheduler, device):
+    from dask.distributed import Client, LocalCluster, as_completed
+
+    cluster = None
+    if scheduler:
+        try:
+            client = Client(scheduler, timeout="20s")
+        except (OSError, TimeoutError) as exc:
+            raise ConfigError(f"--scheduler {scheduler!r}: cannot connect ({exc.__class__.__name__})") from None
+    else:
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                               dashboard_address=None, silence_logs=40)
+        client = Client(cluster)
+    try:
+        client.run(_WarpInit(device).setup)
+        futures = {client.submit(run_chunk, config_json, c, 1, pure=False, key=f"hom-{c.key}"): c for c in todo}
+        for fut in as_completed(futures):
+            c = futures[fut]
+            parts.save(c, fut.result())
+            bar.update(c.size)
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, exit status 2
+        sys.stderr.write(f"hom.sweep: error: {message}\n")
+        sys.exit(2)
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be a positive integer (allowed >= 1), got {value}")
+    return value
+
+
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 0, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 0, got {value}")
+    return value
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = _Parser(prog="python -m hom.sweep", description="Run a hom sweep and write it to netCDF.")
+    ap.add_argument("config", nargs="?", help="sweep config (TOML); or use --preset")
+    ap.add_argument("--preset", help=f"a shipped preset: {', '.join(preset_names())}")
+    ap.add_argument("--out", type=Path, help="output netCDF file (default: NAME.nc)")
+    ap.add_argument("--workers", type=_positive_int, help="run on a local dask cluster of N worker processes")
+    ap.add_argument("--scheduler", help="submit to an existing dask scheduler, e.g. tcp://host:8786")
+    ap.add_argument("--resume", action="store_true", help="finish an interrupted run from OUT.parts/")
+    ap.add_argument("--seed", type=_seed, help="override the config's seed")
+    ap.add_argument("--save-trajectories", action="store_true", help="store whole trajectories")
+    ap.add_argument("--threads", type=_positive_int, help="CPU threads per chunk (embedded mode; default all cores)")
+    ap.add_argument("--device", help="Warp device, e.g. cpu or cuda:0 (overrides run.device)")
+    ap.add_argument("--dry-run", action="store_true", help="print the resolved config and the work, then stop")
+    ap.add_argument("--quiet", action="store_true", help="no progress bar")
+    return ap
+
+
+def main(argv=None) -> int:
+    ap = build_parser()
+    args = ap.parse_args(argv)
+    try:
+        if (args.config is None) == (args.preset is None):
+            raise ConfigError("give a CONFIG.toml or --preset NAME (exactly one)")
+        if args.workers and args.scheduler:
+            raise ConfigError("--workers and --scheduler exclude each other")
+        cfg = load_preset(args.preset) if args.preset else load(args.config)
+        overrides = {}
+        if args.seed is not None:
+            overrides[""] = {"seed": args.seed}
+        if args.save_trajectories:
+            overrides["output"] = {"save_trajectories": True}
+        if args.device:
+            overrides["run"] = {"device": args.device}
+        if overrides:
+            cfg = cfg.with_overrides(**overrides)
+        chunks = plan_chunks(cfg)
+        if args.dry_run:
+            print(json.dumps({k: v for k, v in cfg.data.items() if k != "raw"}, indent=2, default=str))
+            n = sum(c.size for c in chunks)
+            print(f"# {len(cfg.points)} point(s) x {len(cfg.taus)} tau x "
+                  f"{cfg.section('run')['realisations']} realisations = {n} trajectories in {len(chunks)} chunks")
+            return 0
+        out = args.out or Path(f"{args.preset or Path(args.config).stem}.nc")
+        command = "python -m hom.sweep " + " ".join(argv if argv is not None else sys.argv[1:])
+        run_sweep(cfg, out, workers=args.workers, scheduler=args.scheduler, resume=args.resume,
+                  progress=not args.quiet, threads=args.threads, command=command)
+    except HomError as exc:
+        sys.stderr.write(f"hom.sweep: error: {exc}\n")
+        return 2
+    except KeyboardInterrupt:
+        sys.stderr.write("hom.sweep: interrupted; finished chunks are kept, rerun with --resume to finish\n")
+        return 130
+    if not args.quiet:
+        print(f"wrote {out}  (open with: python -c \"import hom.analysis as a; "
+              f"print(a.probabilities(a.open_sweep('{out}')))\")")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

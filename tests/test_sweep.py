@@ -1,0 +1,234 @@
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+import hom.sweep as sweep
+from hom.analysis import open_sweep, probabilities
+from hom.config import load_preset
+from hom.errors import DatasetError
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _cli(*args, timeout=300):
+    return subprocess.run([sys.executable, "-m", "hom.sweep", *args], capture_output=True, text=True,
+                          timeout=timeout, cwd=ROOT)
+
+
+def _same_data(a: xr.Dataset, b: xr.Dataset):
+    a = a.copy()
+    b = b.copy()
+    for ds in (a, b):
+        ds.attrs.pop("history", None)
+    xr.testing.assert_identical(a, b)
+
+
+@pytest.fixture(scope="module")
+def tiny_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("tiny") / "tiny.nc"
+    cfg = load_preset("tiny")
+    sweep.run_sweep(cfg, out, progress=False)
+    return out
+
+
+def test_tiny_dataset_layout(tiny_run):
+    ds = open_sweep(tiny_run)
+    assert ds.outcome.dims == ("point", "tau", "realisation")
+    assert ds.x_final.dims == ("point", "tau", "realisation", "droplet")
+    for name in list(ds.data_vars) + list(ds.coords):
+        assert "units" in ds[name].attrs and "long_name" in ds[name].attrs, name
+    for key in ("Conventions", "title", "source", "history", "references", "hom_version", "warp_version",
+                "git_commit", "config_json"):
+        assert key in ds.attrs, key
+    for coord in ("d_hat", "gamma_ratio", "drag", "kappa", "beta", "alpha_hat", "memory", "speed"):
+        assert coord in ds.coords
+    assert ds.tau.attrs["units"] == "lambda_F"
+    assert ds.outcome.attrs["flag_meanings"].split()[0] == "uncorrelated"
+    cfg = json.loads(ds.attrs["config_json"])
+    assert cfg["run"]["realisations"] == 2
+    enc = xr.open_dataset(tiny_run, engine="netcdf4").outcome.encoding
+    assert enc.get("zlib") or enc.get("compression") == "zlib"
+
+
+def test_probabilities_sum_to_one(tiny_run):
+    p = probabilities(open_sweep(tiny_run))
+    np.testing.assert_allclose(p.probability.sum("outcome_class"), 1.0)
+    assert set(p.data_vars) >= {"probability", "error", "wilson_low", "wilson_high", "count"}
+    assert np.all(p.wilson_low <= p.probability + 1e-12) and np.all(p.probability <= p.wilson_high + 1e-12)
+
+
+def test_same_result_with_a_two_worker_local_cluster(tiny_run, tmp_path):
+    out = tmp_path / "dask.nc"
+    sweep.run_sweep(load_preset("tiny"), out, workers=2, progress=False)
+    _same_data(open_sweep(tiny_run), open_sweep(out))
+
+
+def test_same_result_for_any_thread_count_and_chunking(tiny_run, tmp_path):
+    cfg = load_preset("tiny").with_overrides(output={"chunk_size": 2})
+    out = tmp_path / "chunks.nc"
+    sweep.run_sweep(cfg, out, progress=False, threads=1)
+    a, b = open_sweep(tiny_run), open_sweep(out)
+    for name in ("outcome", "x_final", "vy_final", "mean_separation"):
+        assert np.array_equal(a[name].values, b[name].values, equal_nan=True)
+
+
+def test_interrupt_then_resume_equals_uninterrupted(tiny_run, tmp_path, monkeypatch):
+    out = tmp_path / "resume.nc"
+    real = sweep.run_chunk
+    calls = {"n": 0}
+
+    def flaky(*args, **kwargs):
+        calls["n"] += 1
+        if calls["n"] == 3:
+            raise KeyboardInterrupt
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(sweep, "run_chunk", flaky)
+    with pytest.raises(KeyboardInterrupt):
+        sweep.run_sweep(load_preset("tiny"), out, progress=False)
+    parts = Path(str(out) + ".parts")
+    assert len(list(parts.glob("*.npz"))) == 2 and not out.exists()
+    monkeypatch.setattr(sweep, "run_chunk", real)
+    with pytest.raises(sweep.ConfigError, match="--resume"):
+        sweep.run_sweep(load_preset("tiny"), out, progress=False)
+    computed = []
+
+    def counting(cfg_json, chunk, threads=None):
+        computed.append(chunk)
+        return real(cfg_json, chunk, threads)
+
+    monkeypatch.setattr(sweep, "run_chunk", counting)
+    sweep.run_sweep(load_preset("tiny"), out, resume=True, progress=False)
+    assert len(computed) == 2  # only the missing chunks
+    assert not parts.exists()
+    _same_data(open_sweep(tiny_run), open_sweep(out))
+
+
+def test_sigkill_then_resume(tmp_path):
+    cfg = tmp_path / "slow.toml"
+    text = (ROOT / "data/presets/tiny.toml").read_text().replace("realisations = 2", "realisations = 12")
+    cfg.write_text(text)
+    out = tmp_path / "killed.nc"
+    proc = subprocess.Popen([sys.executable, "-m", "hom.sweep", str(cfg), "--out", str(out), "--quiet"],
+                            cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    parts = Path(str(out) + ".parts")
+    deadline = time.time() + 120
+    while time.time() < deadline and len(list(parts.glob("*.npz"))) < 3:
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    n_saved = len(list(parts.glob("*.npz")))
+    assert 3 <= n_saved < 24 and not out.exists()
+    res = _cli(str(cfg), "--out", str(out), "--resume", "--quiet")
+    assert res.returncode == 0, res.stderr
+    clean = tmp_path / "clean.nc"
+    assert _cli(str(cfg), "--out", str(clean), "--quiet").returncode == 0
+    _same_data(open_sweep(clean), open_sweep(out))
+
+
+def test_cli_preset_and_dry_run():
+    res = _cli("--preset", "tiny", "--dry-run")
+    assert res.returncode == 0
+    assert '"realisations": 2' in res.stdout and "4 trajectories" in res.stdout
+
+
+def test_cli_writes_file_and_seed_changes_jitter(tmp_path):
+    a, b = tmp_path / "a.nc", tmp_path / "b.nc"
+    assert _cli("--preset", "tiny", "--out", str(a), "--quiet").returncode == 0
+    assert _cli("--preset", "tiny", "--out", str(b), "--quiet", "--seed", "7", "--save-trajectories").returncode == 0
+    da, db = open_sweep(a), open_sweep(b)
+    assert not np.array_equal(da.x_final.values, db.x_final.values)
+    assert db.x.dims == ("point", "tau", "realisation", "droplet", "time")
+    assert json.loads(db.attrs["config_json"])["seed"] == 7
+
+
+BAD_TOML = {
+    "unknown_key": ('[[points]]\nd_hat = 0.13\ngamma_ratio = 0.88\n[run]\nbogus = 1\n', "unknown key 'run.bogus'"),
+    "wrong_type": ('[[points]]\nd_hat = 0.13\ngamma_ratio = 0.88\n[run]\nrealisations = "many"\n', "run.realisations must be an integer"),
+    "out_of_range": ('[[points]]\nd_hat = 0.13\ngamma_ratio = 1.5\n', "gamma_ratio = 1.5 is out of range"),
+    "not_walking": ('[[points]]\nkappa = 1.0\nbeta = 1.5\n', "does not give a walker"),
+    "not_toml": ("this is = = not toml", "is not valid TOML"),
+    "no_points": ("seed = 3\n", "at least one [[points]]"),
+    "negative_dt": ('[[points]]\nd_hat = 0.13\ngamma_ratio = 0.88\n[run]\ndt = -0.1\n', "run.dt = -0.1 is out of range"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD_TOML))
+def test_bad_config_one_line_exit_2(case, tmp_path):
+    text, message = BAD_TOML[case]
+    path = tmp_path / f"{case}.toml"
+    path.write_text(text)
+    res = _cli(str(path), "--out", str(tmp_path / "x.nc"))
+    assert res.returncode == 2
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in res.stderr, res.stderr
+    assert message in lines[0]
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--preset", "nope"], "unknown preset 'nope'"),
+        (["/nonexistent/config.toml"], "not found"),
+        (["--preset", "tiny", "--workers", "0"], "--workers"),
+        (["--preset", "tiny", "--workers", "-2"], "--workers"),
+        (["--preset", "tiny", "--seed", "abc"], "--seed"),
+        ([], "give a CONFIG.toml or --preset"),
+    ],
+)
+def test_bad_cli_one_line_exit_2(args, message, tmp_path):
+    res = _cli(*args, "--out", str(tmp_path / "x.nc"))
+    assert res.returncode == 2
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in res.stderr, res.stderr
+    assert message in lines[0]
+
+
+def test_unreadable_config(tmp_path):
+    path = tmp_path / "binary.toml"
+    path.write_bytes(b"\xff\xfe\x00bad")
+    res = _cli(str(path))
+    assert res.returncode == 2 and "cannot be read" in res.stderr
+
+
+def test_open_sweep_rejects_foreign_and_corrupt_files(tmp_path, tiny_run):
+    foreign = tmp_path / "foreign.nc"
+    xr.Dataset({"a": ("x", np.arange(3))}).to_netcdf(foreign, engine="netcdf4")
+    with pytest.raises(DatasetError, match="not a hom sweep"):
+        open_sweep(foreign)
+    corrupt = tmp_path / "corrupt.nc"
+    corrupt.write_bytes(Path(tiny_run).read_bytes()[:200])
+    with pytest.raises(DatasetError, match="not a readable netCDF"):
+        open_sweep(corrupt)
+    with pytest.raises(DatasetError, match="no such file"):
+        open_sweep(tmp_path / "missing.nc")
+
+
+def test_diverging_chunk_is_marked_not_fatal(tmp_path, monkeypatch):
+    # one realisation launched absurdly fast diverges; the other finishes normally
+    from hom import launch
+
+    real = launch.hom_launch
+
+    def fast_first(*a, **k):
+        pos, vel = real(*a, **k)
+        if k["realisations"][0] == 0:
+            vel = vel.copy()
+            vel[0] *= 500.0
+        return pos, vel
+
+    monkeypatch.setattr(launch, "hom_launch", fast_first)
+    out = tmp_path / "div.nc"
+    sweep.run_sweep(load_preset("tiny"), out, progress=False)
+    ds = open_sweep(out)
+    assert ds.status.values[0, :, 0].tolist() == [1, 1]
+    assert ds.status.values[0, :, 1].tolist() == [0, 0]
+    assert np.all(ds.outcome.values[0, :, 0] == 7)
