@@ -25,7 +25,7 @@ DEFAULT_DT = 1.0 / 64.0
 #: History quadrature: "auto" (tiers from the tolerance) or "brute" (every step).
 DEFAULT_TIERS = "auto"
 #: Target relative error of the tiered history sum against the brute-force sum.
-DEFAULT_TOL = 1e-7
+DEFAULT_TOL = 2e-7
 #: Bessel functions in the history sum: "table" (cubic Hermite, spacing 1/32) or "exact".
 DEFAULT_BESSEL = "table"
 BESSEL_TABLE_SPACING = 1.0 / 32.0

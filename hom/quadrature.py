@@ -22,6 +22,10 @@ _GREGORY = (1 / 12, -1 / 24, 19 / 720, -3 / 160, 863 / 60480)
 MIN_INTERVALS = 8
 #: Empirical constant of the tier error model err = C exp(-z) (h w)^6 (tests/test_quadrature.py).
 ERROR_CONSTANT = 0.02
+#: Coarsest spacing allowed, as h * w: well inside the Nyquist limit pi of the integrand.
+MAX_H_OMEGA = 2.0
+#: Margin on the integrand frequency sqrt(1 + V^2): droplets briefly outrun V in encounters.
+OMEGA_MARGIN = 1.2
 
 
 def _difference_weights(k: int) -> np.ndarray:
@@ -88,9 +92,9 @@ def auto_tiers(*, dt: float, window: float, speed: float, tol: float = 1e-8) -> 
     """Tiers [(start z, stride)] whose modelled error stays below tol (relative to the force).
 
     Stride doubles from tier to tier; a tier of spacing h starts once
-    C exp(-z) (h w)^6 <= tol, w = 1.5 sqrt(1 + V^2) (droplets briefly outrun V in encounters).
+    C exp(-z) (h w)^6 <= tol, w = OMEGA_MARGIN sqrt(1 + V^2).
     """
-    omega = 1.5 * math.sqrt(1.0 + speed * speed)
+    omega = OMEGA_MARGIN * math.sqrt(1.0 + speed * speed)
     tiers = [(0, 1)]  # (start lag [steps], stride)
     window_steps = window / dt
     while True:
@@ -100,7 +104,7 @@ def auto_tiers(*, dt: float, window: float, speed: float, tol: float = 1e-8) -> 
         model = ERROR_CONSTANT * (h * omega) ** 6
         z = math.log(model / tol) if model > tol else 0.0
         lag = max(int(math.ceil(z / dt)), start + (MIN_INTERVALS + 1) * stride + nxt)
-        if lag + MIN_INTERVALS * nxt > window_steps or h * omega > 1.0:
+        if lag + MIN_INTERVALS * nxt > window_steps or h * omega > MAX_H_OMEGA:
             return [(s * dt, m) for s, m in tiers]
         tiers.append((lag, nxt))
 

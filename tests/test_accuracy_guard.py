@@ -7,17 +7,15 @@ from hom.engine import Ensemble, Numerics
 from hom.launch import hom_launch
 from hom.params import PAPER_POINTS, from_bath
 
-BRUTE = Numerics(tiers="brute", bessel="exact")
-
-
-def _max_relative_force_error(params, pos, vel, *, checks, every, candidates):
+def _max_relative_force_error(params, pos, vel, *, checks, every, candidates, dt=1 / 64):
     # the stored history is the brute-force run's; each candidate sums the same history
-    ens = Ensemble(params, pos, vel, numerics=Numerics(tiers="brute", bessel="exact", history=BRUTE.history + 1))
+    brute = Numerics(dt=dt, tiers="brute", bessel="exact")
+    ens = Ensemble(params, pos, vel, numerics=Numerics(dt=dt, tiers="brute", bessel="exact", history=brute.history + 1))
     worst = {c: 0.0 for c in candidates}
     min_sep = np.inf
     for _ in range(checks):
-        ens.advance(int(round(every / BRUTE.dt)))
-        reference = ens.force(BRUTE)
+        ens.advance(int(round(every / dt)))
+        reference = ens.force(brute)
         norm = np.linalg.norm(reference, axis=-1)
         for c in candidates:
             err = np.linalg.norm(ens.force(c) - reference, axis=-1) / norm
@@ -27,8 +25,9 @@ def _max_relative_force_error(params, pos, vel, *, checks, every, candidates):
     return worst, min_sep
 
 
+@pytest.mark.parametrize("dt", [1 / 16, 1 / 64])
 @pytest.mark.parametrize("point", ["C", "D", "F"])
-def test_default_quadrature_within_1e6_of_brute_force_through_encounters(point):
+def test_default_quadrature_within_1e6_of_brute_force_through_encounters(point, dt):
     bp = from_bath(**PAPER_POINTS[point], drag=0.17)
     p = bp.params
     taus = np.linspace(0.0, 18.0, 6)
@@ -38,12 +37,13 @@ def test_default_quadrature_within_1e6_of_brute_force_through_encounters(point):
         pos.append(a * 0.12)  # start 12 from the crossing: the encounter happens in the run
         vel.append(b)
     pos, vel = np.concatenate(pos), np.concatenate(vel)
-    default = Numerics()
-    worst, min_sep = _max_relative_force_error(p, pos, vel, checks=8, every=3.0,
-                                               candidates=[default, Numerics(bessel="exact")])
+    default = Numerics(dt=dt)
+    worst, min_sep = _max_relative_force_error(p, pos, vel, checks=8, every=3.0, dt=dt,
+                                               candidates=[default, Numerics(dt=dt, bessel="exact")])
     assert min_sep < 8.0  # the droplets did meet
+    print(point, dt, worst)
     assert worst[default] <= 1e-6, worst
-    assert worst[Numerics(bessel="exact")] <= 1e-6, worst
+    assert worst[Numerics(dt=dt, bessel="exact")] <= 1e-6, worst
 
 
 def test_bessel_table_alone_is_far_more_accurate():
