@@ -75,3 +75,123 @@ def probabilities(ds: xr.Dataset, *, z: float = 1.0) -> xr.Dataset:
         }
     )
     return out
+
+
+FAMILIES = {
+    "promenading": ("promenade_symmetric", "promenade_asymmetric"),
+    "orbiting": ("orbit_small", "orbit_large"),
+    "chasing": ("chase_circular", "chase_straight"),
+}
+#: The paper's marker rule: a class "is seen" at a point when its probability exceeds this at
+#: some tau with 0 <= tau <= 18/2pi lambda_F.
+MARKER_THRESHOLD = 0.2
+TAU_MAX_PAPER = 18.0 / (2.0 * np.pi)
+
+
+def _crossing(t0, p0, t1, p1, level):
+    """tau where the straight line from (t0, p0) to (t1, p1) meets ``level``."""
+    if p1 == p0:
+        return 0.5 * (t0 + t1)
+    return t0 + (level - p0) * (t1 - t0) / (p1 - p0)
+
+
+def find_dips(tau, p_unc, *, error=None, min_depth: float = 0.1, n_sigma: float = 2.0, class_probs=None):
+    """Dips of an uncorrelated-probability curve P(tau) (1-D arrays).
+
+    The reference level is P_max = max P. A dip is a maximal run of tau points with
+    P <= P_max - threshold, threshold = max(min_depth, n_sigma * error at the maximum). For each:
+    the tau of its minimum, depth P_max - P_min, visibility (P_max - P_min) / P_max, the full
+    width at half depth (crossings interpolated linearly; ``open`` if a side runs off the grid),
+    and, with ``class_probs`` {class: array}, the classes that fill it (mean share of the missing
+    probability over the dip, largest first, those above 20 %).
+    """
+    tau = np.asarray(tau, dtype=float)
+    p = np.asarray(p_unc, dtype=float)
+    k_max = int(np.nanargmax(p))
+    p_max = float(p[k_max])
+    threshold = min_depth
+    if error is not None:
+        threshold = max(threshold, n_sigma * float(np.asarray(error)[k_max]))
+    below = p <= p_max - threshold
+    dips = []
+    k = 0
+    while k < len(p):
+        if not below[k]:
+            k += 1
+            continue
+        start = k
+        while k < len(p) and below[k]:
+            k += 1
+        stop = k  # run is [start, stop)
+        run = np.arange(start, stop)
+        k_min = int(run[np.argmin(p[run])])
+        p_min = float(p[k_min])
+        half = p_max - 0.5 * (p_max - p_min)
+        left = k_min
+        while left > 0 and p[left - 1] < half:
+            left -= 1
+        right = k_min
+        while right < len(p) - 1 and p[right + 1] < half:
+            right += 1
+        open_left = left == 0 and p[0] < half
+        open_right = right == len(p) - 1 and p[-1] < half
+        t_left = tau[0] if open_left else _crossing(tau[left - 1], p[left - 1], tau[left], p[left], half)
+        t_right = tau[-1] if open_right else _crossing(tau[right], p[right], tau[right + 1], p[right + 1], half)
+        dip = {
+            "tau": float(tau[k_min]),
+            "p_min": p_min,
+            "p_max": p_max,
+            "depth": p_max - p_min,
+            "visibility": (p_max - p_min) / p_max if p_max > 0 else np.nan,
+            "width": float(t_right - t_left),
+            "tau_left": float(t_left),
+            "tau_right": float(t_right),
+            "open": bool(open_left or open_right),
+            "classes": [],
+        }
+        if class_probs:
+            missing = np.maximum(p_max - p[run], 1e-12)
+            shares = {c: float(np.mean(np.asarray(v)[run] / missing)) for c, v in class_probs.items()}
+            dip["classes"] = [c for c, s in sorted(shares.items(), key=lambda kv: -kv[1]) if s > 0.2]
+        dips.append(dip)
+    return dips
+
+
+def dip_table(ds: xr.Dataset, **kwargs) -> list[dict]:
+    """:func:`find_dips` for every point of a sweep; rows with the point name."""
+    prob = probabilities(ds)
+    rows = []
+    bound = [c for c in CLASSES if c not in ("uncorrelated", "unresolved")]
+    for k in range(ds.sizes["point"]):
+        pr = prob.isel(point=k)
+        p_unc = pr.probability.sel(outcome_class="uncorrelated").values
+        err = pr.error.sel(outcome_class="uncorrelated").values
+        cls = {c: pr.probability.sel(outcome_class=c).values for c in bound}
+        name = str(ds.point_name.values[k])
+        dips = find_dips(ds.tau.values, p_unc, error=err, class_probs=cls, **kwargs)
+        if not dips:
+            rows.append({"point": name, "tau": np.nan, "depth": 0.0, "visibility": 0.0, "width": np.nan,
+                         "classes": [], "open": False})
+        for d in dips:
+            rows.append({"point": name, **d})
+    return rows
+
+
+def classes_seen(ds: xr.Dataset, *, threshold: float = MARKER_THRESHOLD, tau_max: float = TAU_MAX_PAPER):
+    """The paper's marker rule per point: {point: {"classes": [...], "families": [...]}}.
+
+    A class (or a family: promenading, orbiting, chasing, summing its classes) is seen when its
+    probability exceeds ``threshold`` at some tau in [0, tau_max]. A point with none is
+    "uncorrelated only".
+    """
+    prob = probabilities(ds).probability
+    prob = prob.sel(tau=prob.tau[(prob.tau >= -1e-12) & (prob.tau <= tau_max + 1e-9)])
+    out = {}
+    for k in range(ds.sizes["point"]):
+        pk = prob.isel(point=k)
+        classes = [c for c in CLASSES if c not in ("uncorrelated", "unresolved")
+                   and float(pk.sel(outcome_class=c).max()) > threshold]
+        families = [f for f, members in FAMILIES.items()
+                    if float(pk.sel(outcome_class=list(members)).sum("outcome_class").max()) > threshold]
+        out[str(ds.point_name.values[k])] = {"classes": classes, "families": families}
+    return out

@@ -78,6 +78,14 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "window": Key(_NUM, 60.0, "T_F M_e", "(0, t_end]", "late-time window read by the classifier", 0.0, 1e5),
         "sample_every": Key(_NUM, 0.25, "T_F M_e", "(0, window/8]", "sampling of the window", 0.0, 1e4),
     },
+    "grid": {
+        "kappa": Key(list, None, "T_F M_e", "list of numbers in (0, 1e6]", "direct points on a kappa x beta grid "
+                     "(added to [[points]]), e.g. for the parallel experiment"),
+        "beta": Key(list, None, "1", "list of numbers in (0, 1e4]", "beta values of the grid"),
+        "alpha_hat": Key(_NUM, 0.0, "1", "[0, 10]", "alpha_hat of every grid point", 0.0, 10.0),
+        "memory": Key(_NUM, 10.0, "1", "(1, 1e6]", "memory of every grid point", 1.0, 1e6),
+        "d_hat_jitter": Key(_NUM, 0.19, "1", "(0, 1]", "jitter disk diameter / lambda_F of grid points", 0.0, 1.0),
+    },
     "output": {
         "chunk_size": Key(int, 30, "", "[1, 100000]", "realisations per chunk (unit of work and of resume)", 1, 100000),
         "save_trajectories": Key(bool, False, "", "true, false", "store whole trajectories"),
@@ -240,9 +248,20 @@ def resolve(raw: dict) -> SweepConfig:
             if not isinstance(section, dict):
                 raise ConfigError(f"{name} must be a table")
             data[name] = _merge_section(name, section)
-    points = raw.get("points")
-    if not isinstance(points, list) or not points:
-        raise ConfigError("points: at least one [[points]] table is required")
+    points = list(raw.get("points") or [])
+    if not isinstance(raw.get("points", []), list):
+        raise ConfigError("points must be a list of [[points]] tables")
+    grid = data["grid"]
+    if (grid["kappa"] is None) != (grid["beta"] is None):
+        raise ConfigError("grid: give both grid.kappa and grid.beta")
+    if grid["kappa"] is not None:
+        for kappa in grid["kappa"]:
+            for beta in grid["beta"]:
+                points.append({"name": f"kappa={kappa:g},beta={beta:g}", "kappa": kappa, "beta": beta,
+                               "alpha_hat": grid["alpha_hat"], "memory": grid["memory"],
+                               "d_hat_jitter": grid["d_hat_jitter"]})
+    if not points:
+        raise ConfigError("points: at least one [[points]] table (or a [grid]) is required")
     data["points"] = [_resolve_point(k, p) for k, p in enumerate(points)]
     names = [p["name"] for p in data["points"]]
     if len(set(names)) != len(names):

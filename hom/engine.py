@@ -206,11 +206,8 @@ class Ensemble:
         )
         self.step += n_steps
 
-    def force(self, numerics: Numerics | None = None) -> np.ndarray:
-        """Wave force [trajectory, droplet, 2] on each droplet now, from the stored history,
-        with this ensemble's quadrature or another one (``numerics``) over the same history."""
-        from kernels import walker
-
+    def _quadrature_inputs(self, numerics: Numerics | None):
+        """Warp inputs of a quadrature over this ensemble's stored history."""
         numerics = numerics or self.numerics
         plan = numerics.plan(self.params)
         if plan.capacity > self.plan.capacity:
@@ -221,14 +218,33 @@ class Ensemble:
             inv_delta = 1.0 / BESSEL_TABLE_SPACING
         else:
             table, inv_delta = wp.zeros(1, dtype=wp.vec4d, device=dev), 0.0
-        out = wp.zeros((self.n_traj, self.n_drop), dtype=wp.vec2d, device=dev)
         inv_zeps = np.resize(plan.inv_zeps, self.plan.capacity + 1)
-        wp.launch(walker.evaluate_force, dim=(self.n_traj, self.n_drop), inputs=[
-            self.pos, self.hist, self.step, self.params.beta, self.params.alpha_hat,
-            wp.array(plan.tier_start, dtype=int, device=dev), wp.array(plan.tier_stride, dtype=int, device=dev),
-            plan.n_last, wp.array(plan.corr, dtype=wp.float64, device=dev), numerics.dt,
-            wp.array(inv_zeps, dtype=wp.float64, device=dev), table, inv_delta, out], device=dev)
+        return [wp.array(plan.tier_start, dtype=int, device=dev), wp.array(plan.tier_stride, dtype=int, device=dev),
+                plan.n_last, wp.array(plan.corr, dtype=wp.float64, device=dev), numerics.dt,
+                wp.array(inv_zeps, dtype=wp.float64, device=dev), table, inv_delta]
+
+    def force(self, numerics: Numerics | None = None) -> np.ndarray:
+        """Wave force [trajectory, droplet, 2] on each droplet now, from the stored history,
+        with this ensemble's quadrature or another one (``numerics``) over the same history."""
+        from kernels import walker
+
+        out = wp.zeros((self.n_traj, self.n_drop), dtype=wp.vec2d, device=self.device)
+        wp.launch(walker.evaluate_force, dim=(self.n_traj, self.n_drop),
+                  inputs=[self.pos, self.hist, self.step, self.params.beta, self.params.alpha_hat,
+                          *self._quadrature_inputs(numerics), out], device=self.device)
         return out.numpy()
+
+    def wavefield(self, x, y, *, trajectory: int = 0, numerics: Numerics | None = None) -> np.ndarray:
+        """Wave height h(x, y) [len(y), len(x)] of one trajectory now; x, y [1/k_F] 1-D grids."""
+        from kernels import walker
+
+        xx, yy = np.meshgrid(np.asarray(x, float), np.asarray(y, float))
+        pts = wp.array(np.stack([xx.ravel(), yy.ravel()], -1), dtype=wp.vec2d, device=self.device)
+        out = wp.zeros(pts.shape[0], dtype=wp.float64, device=self.device)
+        wp.launch(walker.evaluate_height, dim=pts.shape[0],
+                  inputs=[pts, int(trajectory), self.pos, self.hist, self.step, self.params.alpha_hat,
+                          *self._quadrature_inputs(numerics), out], device=self.device)
+        return out.numpy().reshape(xx.shape)
 
     def state(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(positions, velocities [trajectory, droplet, 2], status [trajectory]) as numpy."""

@@ -42,10 +42,11 @@ def bessel_table(x: wp.float64, table: wp.array(dtype=wp.vec4d), inv_delta: wp.f
 
 @wp.func
 def wave_push(d: wp.vec2d, a: wp.float64, alpha_on: int, table: wp.array(dtype=wp.vec4d),
-              inv_delta: wp.float64) -> wp.vec2d:
+              inv_delta: wp.float64, height: int) -> wp.vec2d:
     """-grad_r of J0(|r - p|) exp(-a |r - p|^2) at r - p = d (a = alpha_hat / (z + eps)).
 
     = d * (J1(rho)/rho + 2 a J0(rho)) * exp(-a rho^2): regular at rho = 0, where it vanishes.
+    With ``height`` != 0, the wave itself instead: (J0(rho) exp(-a rho^2), 0).
     Bessel functions from ``table`` when inv_delta > 0, else exact.
     """
     rho2 = wp.dot(d, d)
@@ -55,6 +56,11 @@ def wave_push(d: wp.vec2d, a: wp.float64, alpha_on: int, table: wp.array(dtype=w
         b = bessel_table(rho, table, inv_delta)
     else:
         b = bessel_j0_j1x(rho)
+    if height != 0:
+        g = b[0]
+        if alpha_on != 0:
+            g = g * wp.exp(-a * rho2)
+        return wp.vec2d(g, wp.float64(0.0))
     if alpha_on == 0:
         return d * b[1]
     return d * ((b[1] + wp.float64(2.0) * a * b[0]) * wp.exp(-a * rho2))
@@ -91,8 +97,11 @@ def history_force(
     alpha_on: int,
     table: wp.array(dtype=wp.vec4d),
     inv_delta: wp.float64,
+    height: int,
 ) -> wp.vec2d:
-    """Sum over all droplets' pasts of the wave push on droplet i at r, at absolute step ``step``.
+    """Sum over all droplets' pasts of the wave push on droplet i at r, at absolute step ``step``
+    (or, with ``height`` != 0, of the wave height at r in the x component; i = -1 for a point
+    that is no droplet).
 
     Lag 0 is the droplets' evaluation positions ``eval_pos[b, j]``; lag l >= 1 is read from the
     ring (``step`` >= cap, so ``step - l`` is never negative). Tier k spans lags from its aligned
@@ -125,9 +134,9 @@ def history_force(
                 w = h * gregory_weight(idx, n, far_end, corr) * decay
                 if lag == 0:
                     if j != i:  # the self term vanishes at lag 0
-                        acc += w * wave_push(r - eval_pos[b, j], alpha_hat * inv_zeps[0], alpha_on, table, inv_delta)
+                        acc += w * wave_push(r - eval_pos[b, j], alpha_hat * inv_zeps[0], alpha_on, table, inv_delta, height)
                 else:
-                    acc += w * wave_push(r - hist[b, j, slot], alpha_hat * inv_zeps[lag], alpha_on, table, inv_delta)
+                    acc += w * wave_push(r - hist[b, j, slot], alpha_hat * inv_zeps[lag], alpha_on, table, inv_delta, height)
                 decay *= step_decay
                 slot -= m
                 if slot < 0:
@@ -198,7 +207,7 @@ def advance_heun(
     for n in range(step0, step0 + n_steps):
         for i in range(n_drop):
             f = beta * history_force(b, i, pos[b, i], pos, hist, n, n_drop, tier_start, tier_stride,
-                                     n_last, corr, dt, inv_zeps, alpha_hat, alpha_on, table, inv_delta)
+                                     n_last, corr, dt, inv_zeps, alpha_hat, alpha_on, table, inv_delta, 0)
             acc = (f - vel[b, i]) * inv_kappa
             force0[b, i] = acc
             pos_pred[b, i] = pos[b, i] + dt * vel[b, i]
@@ -208,7 +217,7 @@ def advance_heun(
         bad = int(0)
         for i in range(n_drop):
             f = beta * history_force(b, i, pos_pred[b, i], pos_pred, hist, n + 1, n_drop, tier_start,
-                                     tier_stride, n_last, corr, dt, inv_zeps, alpha_hat, alpha_on, table, inv_delta)
+                                     tier_stride, n_last, corr, dt, inv_zeps, alpha_hat, alpha_on, table, inv_delta, 0)
             acc = (f - vel_pred[b, i]) * inv_kappa
             v_new = vel[b, i] + half_dt * (force0[b, i] + acc)
             pos[b, i] = pos[b, i] + half_dt * (vel[b, i] + vel_pred[b, i])
@@ -256,4 +265,32 @@ def evaluate_force(
     if alpha_hat > wp.float64(0.0):
         alpha_on = 1
     force[b, i] = beta * history_force(b, i, pos[b, i], pos, hist, step, pos.shape[1], tier_start, tier_stride,
-                                       n_last, corr, dt, inv_zeps, alpha_hat, alpha_on, table, inv_delta)
+                                       n_last, corr, dt, inv_zeps, alpha_hat, alpha_on, table, inv_delta, 0)
+
+
+@wp.kernel
+def evaluate_height(
+    points: wp.array(dtype=wp.vec2d),
+    b: int,
+    pos: wp.array2d(dtype=wp.vec2d),
+    hist: wp.array3d(dtype=wp.vec2d),
+    step: int,
+    alpha_hat: wp.float64,
+    tier_start: wp.array(dtype=int),
+    tier_stride: wp.array(dtype=int),
+    n_last: int,
+    corr: wp.array(dtype=wp.float64),
+    dt: wp.float64,
+    inv_zeps: wp.array(dtype=wp.float64),
+    table: wp.array(dtype=wp.vec4d),
+    inv_delta: wp.float64,
+    out: wp.array(dtype=wp.float64),
+):
+    """Wave height h(r) of trajectory b at each of ``points`` now (model.md section 1)."""
+    k = wp.tid()
+    alpha_on = int(0)
+    if alpha_hat > wp.float64(0.0):
+        alpha_on = 1
+    h = history_force(b, -1, points[k], pos, hist, step, pos.shape[1], tier_start, tier_stride, n_last, corr, dt,
+                      inv_zeps, alpha_hat, alpha_on, table, inv_delta, 1)
+    out[k] = h[0]

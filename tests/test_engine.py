@@ -128,3 +128,24 @@ def test_simulate_validation(point_c):
         simulate(point_c, np.zeros((1, 2, 3)), np.zeros((1, 2, 3)), t_end=1.0)
     with pytest.raises(ParameterError, match="t_end"):
         simulate(point_c, np.zeros((1, 1, 2)), np.zeros((1, 1, 2)), t_end=-1.0)
+
+
+def test_wavefield_of_a_steady_walker_matches_quadrature(point_c):
+    # independent truth: h(r) = int_0^inf J0(|r - r(t - z)|) exp(-alpha rho^2/(z+eps) - z) dz, scipy quad
+    from scipy import integrate, special
+
+    from hom.engine import Ensemble
+
+    p = point_c
+    v = p.speed
+    ens = Ensemble(p, np.array([[[0.0, 0.0]]]), np.array([[[v, 0.0]]]), numerics=Numerics(bessel="exact"))
+    xs, ys = np.array([-3.0, 0.0, 2.5]), np.array([0.0, 1.5])
+    h = ens.wavefield(xs, ys)
+    eps = 1 / p.memory
+    for iy, y0 in enumerate(ys):
+        for ix, x0 in enumerate(xs):
+            def f(z):
+                rho2 = (x0 + v * z) ** 2 + y0**2
+                return special.j0(np.sqrt(rho2)) * np.exp(-p.alpha_hat * rho2 / (z + eps) - z)
+            ref, _ = integrate.quad(f, 0, 20, limit=400, epsabs=1e-12)
+            assert h[iy, ix] == pytest.approx(ref, abs=1e-7)

@@ -1,0 +1,67 @@
+import numpy as np
+import pytest
+import xarray as xr
+
+from hom.analysis import classes_seen, find_dips, probabilities, wilson_interval
+from hom.classify import Outcome, flag_attrs
+
+
+def test_wilson_interval_known_values():
+    # k = 0, n = 90, z = 1: upper bound z^2 / (n + z^2) exactly
+    lo, hi = wilson_interval(0, 90, 1.0)
+    assert lo == pytest.approx(0.0, abs=1e-15) and hi == pytest.approx(1 / 91)
+    # the Wilson bounds are the roots p of (k/n - p)^2 = z^2 p (1 - p) / n
+    for k, n, z in ((45, 90, 1.96), (7, 90, 1.0), (88, 90, 2.0)):
+        for b in wilson_interval(k, n, z):
+            assert (k / n - b) ** 2 == pytest.approx(z * z * b * (1 - b) / n, abs=1e-14)
+
+
+def test_find_dips_on_a_known_curve():
+    tau = np.linspace(0, 3, 31)
+    # P = 1 - 0.6 exp(-((tau-1)/0.3)^2): depth 0.6, FWHM = 2 * 0.3 * sqrt(ln 2)
+    p = 1 - 0.6 * np.exp(-(((tau - 1.0) / 0.3) ** 2)) - 0.3 * np.exp(-(((tau - 2.4) / 0.2) ** 2))
+    orbit = 1 - p
+    dips = find_dips(tau, p, class_probs={"orbit_small": orbit, "chase_straight": 0 * p})
+    assert len(dips) == 2
+    d = dips[0]
+    assert d["tau"] == pytest.approx(1.0)
+    assert d["depth"] == pytest.approx(0.6, abs=1e-3)
+    assert d["visibility"] == pytest.approx(0.6, abs=2e-3)
+    assert d["width"] == pytest.approx(2 * 0.3 * np.sqrt(np.log(2)), rel=0.03)
+    assert d["classes"] == ["orbit_small"]
+    assert dips[1]["tau"] == pytest.approx(2.4) and not dips[1]["open"]
+
+
+def test_dip_at_the_edge_is_open_and_noise_is_no_dip():
+    tau = np.linspace(0, 2, 21)
+    p = np.where(tau < 0.5, 0.4, 0.95)
+    d = find_dips(tau, p)
+    assert len(d) == 1 and d[0]["open"] and d[0]["tau"] == 0.0
+    flat = 0.9 + 0.02 * np.sin(7 * tau)
+    assert find_dips(tau, flat) == []
+
+
+def _synthetic_sweep(codes):
+    codes = np.asarray(codes, dtype=np.int8)
+    n_p, n_t, n_r = codes.shape
+    return xr.Dataset(
+        {"outcome": (("point", "tau", "realisation"), codes, flag_attrs())},
+        coords={"tau": np.linspace(0, 18 / (2 * np.pi), n_t), "point_name": ("point", [f"P{k}" for k in range(n_p)])},
+    )
+
+
+def test_probabilities_and_marker_rule():
+    rng = np.random.default_rng(0)
+    codes = np.zeros((2, 5, 10), dtype=np.int8)
+    codes[0, 2, :3] = Outcome.ORBIT_SMALL  # 30 % at one tau: seen
+    codes[0, 3, :2] = Outcome.PROMENADE_SYMMETRIC  # 20 %: not above 20 %
+    codes[0, 3, 2:3] = Outcome.PROMENADE_ASYMMETRIC  # family promenading: 30 %: seen as family
+    codes[1] = rng.integers(0, 1, size=(5, 10))
+    ds = _synthetic_sweep(codes)
+    p = probabilities(ds)
+    assert float(p.probability.sel(outcome_class="orbit_small")[0, 2]) == pytest.approx(0.3)
+    assert float(p.error.sel(outcome_class="orbit_small")[0, 2]) == pytest.approx(np.sqrt(0.3 * 0.7 / 10))
+    seen = classes_seen(ds)
+    assert seen["P0"]["classes"] == ["orbit_small"]
+    assert seen["P0"]["families"] == ["promenading", "orbiting"]
+    assert seen["P1"] == {"classes": [], "families": []}
