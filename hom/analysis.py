@@ -195,3 +195,94 @@ def classes_seen(ds: xr.Dataset, *, threshold: float = MARKER_THRESHOLD, tau_max
                     if float(pk.sel(outcome_class=list(members)).sum("outcome_class").max()) > threshold]
         out[str(ds.point_name.values[k])] = {"classes": classes, "families": families}
     return out
+
+
+def representatives(ds: xr.Dataset, *, include_unresolved: bool = False) -> dict[str, tuple[int, int, int]]:
+    """One (point, tau, realisation) index per class present, settled cases first."""
+    out = {}
+    codes = ds["outcome"].values
+    settled = ds["settled"].values if "settled" in ds else np.ones_like(codes)
+    for o in Outcome:
+        if o is Outcome.UNRESOLVED and not include_unresolved:
+            continue
+        hits = np.argwhere((codes == o.value) & (settled == 1))
+        if hits.size == 0:
+            hits = np.argwhere(codes == o.value)
+        if hits.size:
+            out[o.label] = tuple(int(v) for v in hits[0])
+    return out
+
+
+def resimulate(ds: xr.Dataset, point: int, tau: int, realisation: int, *, every: float = 0.5):
+    """Rerun one realisation of a sweep from its recorded config, keeping the whole trajectory.
+
+    Returns x, y [droplet, time] in 1/k_F and the times. Trajectories are independent of the
+    batch they ran in, so this reproduces the sweep's run exactly.
+    """
+    from hom.config import resolve
+    from hom.sweep import Chunk, _marks, run_chunk
+
+    cfg = resolve(config_of(ds)["raw"]).with_overrides(output={"save_trajectories": True, "trajectory_every": every})
+    r = run_chunk(cfg.to_json(), Chunk(point, tau, realisation, realisation + 1))
+    pos = r["trajectory_position"][0]
+    times = np.array(_marks(cfg)[2]) * cfg.section("run")["dt"]
+    return pos[..., 0], pos[..., 1], times
+
+
+def wavefield_at(ds: xr.Dataset, point: int, tau: int, realisation: int, *, time: float,
+                 half_width: float = 4 * 2 * np.pi, n: int = 121):
+    """Rerun one realisation to ``time`` and evaluate its wave h(x, y) around the pair.
+
+    Returns x, y (1-D grids in 1/k_F, centred on the pair's midpoint), h [len(y), len(x)] and
+    the droplet positions [droplet, 2].
+    """
+    from hom.config import resolve
+    from hom.engine import Ensemble, Numerics
+    from hom.params import ModelParams
+    from hom.sweep import Chunk, chunk_launch
+
+    cfg = resolve(config_of(ds)["raw"])
+    run = cfg.section("run")
+    pt = cfg.points[point]
+    params = ModelParams(kappa=pt["kappa"], beta=pt["beta"], alpha_hat=pt["alpha_hat"], memory=pt["memory"])
+    numerics = Numerics(dt=run["dt"], history=run["history"], tiers=run["tiers"], tol=run["tol"], bessel=run["bessel"])
+    pos, vel, _ = chunk_launch(cfg, Chunk(point, tau, realisation, realisation + 1))
+    ens = Ensemble(params, pos, vel, numerics=numerics, device=run["device"])
+    ens.advance(int(round(time / run["dt"])))
+    p, _, _ = ens.state()
+    centre = p[0].mean(axis=0)
+    x = centre[0] + np.linspace(-half_width, half_width, n)
+    y = centre[1] + np.linspace(-half_width, half_width, n)
+    return x, y, ens.wavefield(x, y), p[0]
+
+
+#: What the paper reports at its points A-F (model.md section 6), as classes of this classifier.
+PAPER_CLASSES = {
+    "A": {"promenade_asymmetric"},
+    "B": {"promenade_asymmetric", "promenade_symmetric"},
+    "C": {"orbit_small", "orbit_large"},
+    "D": {"chase_straight", "chase_circular"},
+    "E": {"promenade_asymmetric", "orbit_large"},
+    "F": {"promenade_symmetric", "chase_circular"},
+}
+#: Dip locations [lambda_F] the paper names (approximate, from its text).
+PAPER_DIPS = {"A": [0.5], "B": [0.0, 1.2], "C": [1.0, 2.2], "D": [1.3], "E": [], "F": []}
+
+
+def _jaccard(a: set, b: set) -> float:
+    return 1.0 if not a and not b else len(a & b) / len(a | b)
+
+
+def _family(classes) -> set:
+    return {f for f, members in FAMILIES.items() if set(members) & set(classes)}
+
+
+def agreement_score(seen_classes, paper_point: str) -> dict:
+    """Agreement of the classes seen at a point (marker rule) with what the paper reports there.
+
+    Defined before any calibration result was looked at: class score = Jaccard index of the two
+    class sets, family score = Jaccard index of their families (promenading, orbiting, chasing).
+    """
+    paper = PAPER_CLASSES[paper_point]
+    seen = set(seen_classes)
+    return {"class_score": _jaccard(seen, paper), "family_score": _jaccard(_family(seen), _family(paper))}

@@ -65,3 +65,12 @@ def test_probabilities_and_marker_rule():
     assert seen["P0"]["classes"] == ["orbit_small"]
     assert seen["P0"]["families"] == ["promenading", "orbiting"]
     assert seen["P1"] == {"classes": [], "families": []}
+
+
+def test_agreement_score():
+    from hom.analysis import agreement_score
+
+    assert agreement_score(["orbit_small", "orbit_large"], "C") == {"class_score": 1.0, "family_score": 1.0}
+    s = agreement_score(["orbit_large", "chase_circular"], "C")
+    assert s["class_score"] == pytest.approx(1 / 3) and s["family_score"] == pytest.approx(0.5)
+    assert agreement_score([], "A") == {"class_score": 0.0, "family_score": 0.0}

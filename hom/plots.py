@@ -1,0 +1,191 @@
+"""Publication figures (matplotlib), axes in lambda_F like the paper.
+
+Each function takes datasets or arrays and returns the Figure; nothing here runs simulations.
+"""
+
+from __future__ import annotations
+
+import math
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from hom.analysis import CLASSES, TAU_MAX_PAPER, classes_seen, probabilities
+
+LAMBDA_F = 2.0 * math.pi
+
+#: Line styles of the paper's dip figure: promenading red, orbiting green, chasing blue.
+CLASS_STYLE = {
+    "promenade_symmetric": dict(color="tab:red", ls="-"),
+    "promenade_asymmetric": dict(color="tab:red", ls="--"),
+    "orbit_small": dict(color="tab:green", ls="-"),
+    "orbit_large": dict(color="tab:green", ls="--"),
+    "chase_circular": dict(color="tab:blue", ls="-"),
+    "chase_straight": dict(color="tab:blue", ls="--"),
+    "unresolved": dict(color="0.55", ls=":"),
+}
+FAMILY_MARKER = {"promenading": ("o", "tab:red"), "orbiting": ("+", "tab:green"), "chasing": ("x", "tab:blue")}
+PRETTY = {c: c.replace("_", " ") for c in CLASSES}
+
+
+def _diameter_bar(ax, d_hat: float, *, x0=None, y0=None):
+    """The droplet diameter d_hat [lambda_F] as a horizontal black bar (the paper's scale bar)."""
+    xlim, ylim = ax.get_xlim(), ax.get_ylim()
+    x0 = xlim[0] + 0.05 * (xlim[1] - xlim[0]) if x0 is None else x0
+    y0 = ylim[0] + 0.08 * (ylim[1] - ylim[0]) if y0 is None else y0
+    ax.plot([x0, x0 + d_hat], [y0, y0], color="k", lw=3, solid_capstyle="butt")
+
+
+def dip_figure(ds, *, ncols: int = 3, show_unresolved: bool = True):
+    """P(class | tau) per point: uncorrelated thick black, classes in the paper's styles."""
+    prob = probabilities(ds)
+    n = ds.sizes["point"]
+    ncols = min(ncols, n)
+    nrows = int(math.ceil(n / ncols))
+    fig, axes = plt.subplots(nrows, ncols, figsize=(4.2 * ncols, 3.2 * nrows), squeeze=False, sharey=True)
+    tau = ds.tau.values
+    for k in range(nrows * ncols):
+        ax = axes.flat[k]
+        if k >= n:
+            ax.axis("off")
+            continue
+        pk = prob.isel(point=k)
+        unc = pk.sel(outcome_class="uncorrelated")
+        ax.errorbar(tau, unc.probability, yerr=unc.error, color="k", lw=2.5, capsize=2, label="uncorrelated")
+        for c, style in CLASS_STYLE.items():
+            if c == "unresolved" and not show_unresolved:
+                continue
+            pc = pk.sel(outcome_class=c)
+            if float(pc.probability.max()) <= 0:
+                continue
+            ax.errorbar(tau, pc.probability, yerr=pc.error, lw=1.3, capsize=1.5, label=PRETTY[c], **style)
+        name = str(ds.point_name.values[k])
+        ax.set_title(f"({chr(ord('a') + k)}) {name}: d̂={float(ds.d_hat[k]):.2f}, Γ={float(ds.gamma_ratio[k]):.2f}, "
+                     f"β={float(ds.beta[k]):.2f}", fontsize=9)
+        ax.set_ylim(-0.05, 1.05)
+        ax.set_xlim(tau.min(), tau.max())
+        if k % ncols == 0:
+            ax.set_ylabel("probability")
+        if k >= n - ncols:
+            ax.set_xlabel("τ (λ_F)")
+        if np.isfinite(float(ds.d_hat[k])):
+            _diameter_bar(ax, float(ds.d_hat[k]), y0=0.5)
+    handles, labels = [], []
+    for ax in axes.flat:
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            if lab not in labels:
+                handles.append(h)
+                labels.append(lab)
+    fig.legend(handles, labels, loc="lower center", ncol=min(4, len(labels)), fontsize=8, frameon=False)
+    fig.tight_layout(rect=(0, 0.08, 1, 1))
+    return fig
+
+
+def trajectory_figure(cases: dict, *, ncols: int = 4, d_hat: float | None = None):
+    """One panel per class. cases: {class label: (x, y)} with x, y [droplet, time] in 1/k_F."""
+    n = len(cases)
+    ncols = min(ncols, n)
+    nrows = int(math.ceil(n / ncols))
+    fig, axes = plt.subplots(nrows, ncols, figsize=(3.0 * ncols, 3.0 * nrows), squeeze=False)
+    for k, ax in enumerate(axes.flat):
+        if k >= n:
+            ax.axis("off")
+            continue
+        label, (x, y) = list(cases.items())[k]
+        for j, color in zip(range(x.shape[0]), ("tab:blue", "tab:orange")):
+            ax.plot(x[j] / LAMBDA_F, y[j] / LAMBDA_F, color=color, lw=1.0)
+            ax.plot(x[j, -1] / LAMBDA_F, y[j, -1] / LAMBDA_F, "o", color=color, ms=3)
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_title(f"({chr(ord('a') + k)}) {PRETTY.get(label, label)}", fontsize=9)
+        ax.set_xlabel("x (λ_F)")
+        ax.set_ylabel("y (λ_F)")
+        if d_hat is not None:
+            _diameter_bar(ax, d_hat)
+    fig.tight_layout()
+    return fig
+
+
+def bath_curves(*, drags=(0.17, 0.33), diameters_mm=(0.6, 0.7, 0.8, 0.9, 1.0), gammas=None, **bath_kwargs):
+    """(kappa, beta) along Gamma for each (C, d): {(C, d): (kappa array, beta array, Gamma array)}."""
+    from hom.params import from_bath
+
+    gammas = np.linspace(0.5, 0.985, 120) if gammas is None else np.asarray(gammas)
+    out = {}
+    for c in drags:
+        for d in diameters_mm:
+            ks, bs = [], []
+            for g in gammas:
+                p = from_bath(diameter_mm=d, gamma_ratio=float(g), drag=c, **bath_kwargs).params
+                ks.append(p.kappa)
+                bs.append(p.beta)
+            out[(c, d)] = (np.array(ks), np.array(bs), gammas)
+    return out
+
+
+def parameter_space_figure(curves: dict, *, sweeps=(), parallel=None, ax=None):
+    """The beta-kappa plane: bath curves, beta = 2 and 3, class markers, unbinding region.
+
+    sweeps: datasets whose points get the paper's markers (classes_seen); parallel: a parallel
+    experiment dataset; points where a majority of initially parallel walkers end uncorrelated
+    are shaded grey.
+    """
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(6.5, 4.8))
+    else:
+        fig = ax.figure
+    styles = {0.6: "-", 0.7: "--", 0.8: "-.", 0.9: ":", 1.0: "-"}
+    colors = {0.17: "gold", 0.33: "darkred"}
+    if parallel is not None:
+        prob = probabilities(parallel).probability.sel(outcome_class="uncorrelated").isel(tau=0)
+        unbind = prob.values > 0.5
+        ax.scatter(parallel.kappa.values[unbind], parallel.beta.values[unbind], s=260, marker="s",
+                   color="0.85", zorder=0, label="parallel walkers unbind (α̂ = 0)")
+    for (c, d), (k, b, _) in curves.items():
+        ax.plot(k, b, color=colors.get(c, "k"), ls=styles.get(d, "-"), lw=2.2 if d == 1.0 else 1.1,
+                label=f"C = {c}, d = {d} mm")
+    ax.axhline(2.0, color="k", lw=1)
+    ax.axhline(3.0, color="k", lw=1, ls="--")
+    for ds in sweeps:
+        seen = classes_seen(ds)
+        for k in range(ds.sizes["point"]):
+            name = str(ds.point_name.values[k])
+            kap, bet = float(ds.kappa[k]), float(ds.beta[k])
+            fams = seen[name]["families"]
+            if not fams:
+                ax.plot(kap, bet, ".", color="k", ms=6)
+            for f in fams:
+                m, col = FAMILY_MARKER[f]
+                ax.plot(kap, bet, m, color=col, ms=9, mfc="none", mew=1.6)
+            ax.annotate(name, (kap, bet), textcoords="offset points", xytext=(5, 4), fontsize=8)
+    ax.set_xlabel("κ")
+    ax.set_ylabel("β")
+    ax.set_yscale("log")
+    ax.legend(fontsize=6.5, ncol=2, loc="upper right")
+    fig.tight_layout()
+    return fig
+
+
+def wavefield_figure(x, y, h, positions=None, *, ax=None, title: str | None = None):
+    """h(x, y) [len(y), len(x)] on a grid in 1/k_F, drawn in lambda_F, droplets as dots."""
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(5.0, 4.2))
+    else:
+        fig = ax.figure
+    lim = float(np.max(np.abs(h))) or 1.0
+    mesh = ax.pcolormesh(np.asarray(x) / LAMBDA_F, np.asarray(y) / LAMBDA_F, h, cmap="RdBu_r",
+                         vmin=-lim, vmax=lim, shading="auto")
+    fig.colorbar(mesh, ax=ax, label="h (model units)")
+    if positions is not None:
+        p = np.asarray(positions) / LAMBDA_F
+        ax.plot(p[:, 0], p[:, 1], "ko", ms=4)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (λ_F)")
+    ax.set_ylabel("y (λ_F)")
+    if title:
+        ax.set_title(title, fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+__all__ = ["dip_figure", "trajectory_figure", "bath_curves", "parameter_space_figure", "wavefield_figure",
+           "TAU_MAX_PAPER"]
