@@ -286,3 +286,63 @@ def agreement_score(seen_classes, paper_point: str) -> dict:
     paper = PAPER_CLASSES[paper_point]
     seen = set(seen_classes)
     return {"class_score": _jaccard(seen, paper), "family_score": _jaccard(_family(seen), _family(paper))}
+
+
+def calibration_table(ds: xr.Dataset) -> list[dict]:
+    """One row per candidate point of a calibration sweep: constants, classes seen, dips, score.
+
+    The paper point is the first word of the point name (A-F).
+    """
+    seen = classes_seen(ds)
+    dips = {}
+    for row in dip_table(ds):
+        dips.setdefault(row["point"], []).append(row)
+    rows = []
+    for k in range(ds.sizes["point"]):
+        name = str(ds.point_name.values[k])
+        letter = name.split()[0]
+        s = seen[name]
+        score = agreement_score(s["classes"], letter) if letter in PAPER_CLASSES else {}
+        rows.append({
+            "paper_point": letter, "name": name, "drag": float(ds.drag[k]), "a_A": float(ds.a_A[k]),
+            "alpha_model": str(ds.alpha_model.values[k]), "beta": float(ds.beta[k]), "kappa": float(ds.kappa[k]),
+            "classes_seen": sorted(s["classes"]), "paper_classes": sorted(PAPER_CLASSES.get(letter, ())),
+            "dip_taus": [round(d["tau"], 2) for d in dips.get(name, []) if d["depth"] > 0],
+            "paper_dip_taus": PAPER_DIPS.get(letter, []), **score,
+        })
+    return rows
+
+
+def choose_constants(rows: list[dict]) -> dict:
+    """The decision rule, fixed before the calibration ran.
+
+    a_A and the alpha model are physical constants of the model, so one pair is chosen for all
+    points: the pair with the largest total, over points, of the best class score any C gives
+    there (family score breaks ties). C may differ between points (the paper does not say it is
+    shared): at each point the C with the best (class, family) score under the chosen pair, the
+    smaller C on a tie. A point whose best class score is 0 is reported as not reproduced.
+    """
+    pairs = sorted({(r["a_A"], r["alpha_model"]) for r in rows})
+    letters = sorted({r["paper_point"] for r in rows})
+
+    def best(letter, pair):
+        cands = [r for r in rows if r["paper_point"] == letter and (r["a_A"], r["alpha_model"]) == pair]
+        if not cands:
+            return None
+        return sorted(cands, key=lambda r: (-r["class_score"], -r["family_score"], r["drag"]))[0]
+
+    def total(pair):
+        picks = [best(letter, pair) for letter in letters]
+        return (sum(p["class_score"] for p in picks if p), sum(p["family_score"] for p in picks if p),
+                sum(p is not None for p in picks))
+
+    totals = {pair: total(pair) for pair in pairs}
+    chosen = max(pairs, key=lambda pr: (totals[pr][2], totals[pr][0], totals[pr][1]))
+    per_point = {}
+    for letter in letters:
+        b = best(letter, chosen)
+        per_point[letter] = None if b is None else {
+            "drag": b["drag"], "class_score": b["class_score"], "family_score": b["family_score"],
+            "reproduced": b["class_score"] > 0, "classes_seen": b["classes_seen"], "beta": b["beta"]}
+    return {"a_A": chosen[0], "alpha_model": chosen[1], "totals": {f"{a:.4f} {m}": t for (a, m), t in totals.items()},
+            "points": per_point}

@@ -1,0 +1,51 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # The ad hoc beam splitter
+#
+# The paper's Conclusions propose a numerical 50/50 beam splitter: when a droplet enters a strip
+# about the y-axis, with probability ½ its x-velocity and its whole memory are mirrored. The paper
+# reports that "the qualitative features of the two-droplet correlation dips persist". Here the
+# same point with and without the splitter.
+
+# %% tags=["parameters"]
+WITHOUT = "../data/paper.nc"
+WITH = "../data/splitter.nc"
+POINT = "C"
+FIGURE = None
+
+# %%
+import matplotlib.pyplot as plt  # noqa: E402
+import pandas as pd  # noqa: E402
+
+import hom.analysis as analysis  # noqa: E402
+
+runs = {"without splitter": analysis.open_sweep(WITHOUT), "with splitter": analysis.open_sweep(WITH)}
+fig, ax = plt.subplots(figsize=(6, 3.6))
+rows = []
+for (label, ds), style in zip(runs.items(), ("-", "--")):
+    k = list(ds.point_name.values).index(POINT)
+    pr = analysis.probabilities(ds).isel(point=k)
+    for c, color in (("uncorrelated", "k"), ("orbit_small", "tab:green"), ("orbit_large", "darkgreen")):
+        q = pr.sel(outcome_class=c)
+        ax.errorbar(ds.tau, q.probability, yerr=q.error, ls=style, color=color, capsize=2, label=f"{c}, {label}")
+    for d in analysis.dip_table(ds.isel(point=[k])):
+        rows.append({"run": label, **{key: d[key] for key in ("tau", "depth", "visibility", "width", "classes")}})
+ax.set_xlabel("τ (λ_F)")
+ax.set_ylabel("probability")
+ax.legend(fontsize=6)
+fig.tight_layout()
+if FIGURE:
+    fig.savefig(FIGURE, dpi=150)
+pd.DataFrame(rows).round(3)

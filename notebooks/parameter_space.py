@@ -1,0 +1,47 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # The β–κ parameter space
+#
+# Curves traced by droplets of d = 0.6 … 1.0 mm for drag C = 0.17 and 0.33 as Γ varies, the
+# walking threshold β = 2 and the line β = 3, markers for the classes seen with probability
+# above 20 % (the paper's rule) at every simulated point, and in grey the (κ, β) where initially
+# parallel walkers at α̂ = 0 unbind.
+
+# %% tags=["parameters"]
+SWEEPS = ["../data/parameter_space.nc", "../data/paper.nc"]
+PARALLEL = "../data/parallel.nc"
+FIGURE = None
+
+# %%
+import pandas as pd  # noqa: E402
+
+import hom.analysis as analysis  # noqa: E402
+import hom.plots as plots  # noqa: E402
+
+sweeps = [analysis.open_sweep(p) for p in SWEEPS]
+parallel = analysis.open_sweep(PARALLEL) if PARALLEL else None
+fig = plots.parameter_space_figure(plots.bath_curves(), sweeps=sweeps, parallel=parallel)
+if FIGURE:
+    fig.savefig(FIGURE, dpi=150)
+
+# %%
+rows = []
+for ds in sweeps:
+    for name, seen in analysis.classes_seen(ds).items():
+        k = list(ds.point_name.values).index(name)
+        rows.append({"point": name, "kappa": float(ds.kappa[k]), "beta": float(ds.beta[k]),
+                     "families": ", ".join(seen["families"]) or "uncorrelated only",
+                     "classes": ", ".join(seen["classes"])})
+pd.DataFrame(rows).round(3)

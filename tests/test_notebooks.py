@@ -1,0 +1,71 @@
+"""Every notebook runs top to bottom on small data (its parameters cell overridden)."""
+
+from pathlib import Path
+
+import jupytext
+import nbformat
+import pytest
+from nbclient import NotebookClient
+
+import hom.sweep as sweep
+from hom.config import load_preset
+
+ROOT = Path(__file__).resolve().parents[1]
+NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.py"))
+
+
+def _tiny(out: Path, **overrides) -> str:
+    cfg = load_preset("tiny").with_overrides(**overrides) if overrides else load_preset("tiny")
+    sweep.run_sweep(cfg, out, progress=False)
+    return str(out)
+
+
+@pytest.fixture(scope="module")
+def small_data(tmp_path_factory):
+    d = tmp_path_factory.mktemp("nbdata")
+    base = load_preset("tiny").data["raw"]
+    two_points = {**base, "points": [dict(base["points"][0], name="C"),
+                                    {"name": "F", "d_hat": 0.19, "gamma_ratio": 0.9, "drag": 0.17}]}
+    cal_points = [dict(base["points"][0], name=f"C C={c} aA=1.414 growth_rate", drag=c) for c in (0.17, 0.2)]
+    from hom.config import resolve
+
+    paths = {}
+    for name, raw in {
+        "paper": two_points,
+        "calibration": {**base, "points": cal_points},
+        "splitter": {**base, "splitter": {"enabled": True, "halfwidth": 0.5}},
+        "parallel": {**{k: v for k, v in base.items() if k != "points"}, "experiment": "parallel",
+                     "grid": {"kappa": [0.5, 1.0], "beta": [4.0]}, "tau": {"values": [0.0]}},
+    }.items():
+        out = d / f"{name}.nc"
+        sweep.run_sweep(resolve(raw), out, progress=False)
+        paths[name] = str(out)
+    return paths
+
+
+def _params_for(name: str, data: dict) -> dict:
+    return {
+        "dips": {"DATASET": data["paper"]},
+        "trajectories": {"DATASETS": [data["paper"], data["calibration"]], "EVERY": 1.0, "WAVE_TIME": 4.0},
+        "parameter_space": {"SWEEPS": [data["paper"]], "PARALLEL": data["parallel"]},
+        "beam_splitter": {"WITHOUT": data["paper"], "WITH": data["splitter"], "POINT": "C"},
+        "calibration": {"DATASET": data["calibration"]},
+    }[name]
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
+def test_notebook_runs_on_small_data(path, small_data):
+    nb = jupytext.read(path)
+    params = _params_for(path.stem, small_data)
+    idx = next(i for i, c in enumerate(nb.cells) if "parameters" in c.get("metadata", {}).get("tags", []))
+    src = "\n".join(f"{k} = {v!r}" for k, v in params.items())
+    nb.cells.insert(idx + 1, nbformat.v4.new_code_cell(src, metadata={"tags": ["injected-parameters"]}))
+    client = NotebookClient(nb, timeout=600, kernel_name="python3",
+                            resources={"metadata": {"path": str(path.parent)}})
+    client.execute()
+    errors = [o for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", []) if o.output_type == "error"]
+    assert not errors
+
+
+def test_every_notebook_has_a_test():
+    assert {p.stem for p in NOTEBOOKS} == {"dips", "trajectories", "parameter_space", "beam_splitter", "calibration"}
