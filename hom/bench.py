@@ -23,11 +23,12 @@ from hom.engine import Ensemble, Numerics, default_threads, init_warp
 from hom.launch import hom_launch
 from hom.params import PAPER_POINTS, from_bath
 
-#: Flops of one history term, counted from kernels/walker.py and kernels/bessel.py: difference
-#: and rho^2 (5), the Bessel pair (x <= 8: two degree-14 Clenshaw sums, ~90; x > 8: four
-#: degree-10 sums ~120 plus sqrt, division, sin, cos), the alpha_hat factor (exp + 5), weight
-#: and accumulation (6). sqrt/exp/sin/cos/division counted as 20 flops each. About 160.
-FLOPS_PER_TERM = 160.0
+#: Flops of one history term, counted from kernels/walker.py and kernels/bessel.py, with
+#: sqrt/exp/sin/cos/division counted as 20 flops each: difference and rho^2 (5), sqrt (20), the
+#: alpha_hat factor (exp + 5), weight and accumulation (6), and the Bessel pair -- exact: two
+#: degree-14 Clenshaw sums (~90) or four degree-10 sums plus division, sin, cos (~180), ~125 on
+#: average; table: index, two cubic Hermite interpolants (~30).
+FLOPS_PER_TERM = {"exact": 180.0, "table": 85.0}
 #: AVX2 + FMA: 2 FMA pipes x 4 doubles x 2 flops per cycle and core.
 FLOPS_PER_CYCLE = 16.0
 
@@ -123,6 +124,8 @@ def main(argv=None) -> int:
     ap.add_argument("--dt", type=float, default=Numerics().dt)
     ap.add_argument("--history", type=float, default=Numerics().history)
     ap.add_argument("--no-reference", action="store_true")
+    ap.add_argument("--scaling", action="store_true",
+                    help="also time 100, 1000 and 10000 trajectories per batch (cost per trajectory)")
     ap.add_argument("--json", type=Path, default=None, help="also write the numbers here")
     args = ap.parse_args(argv)
     threads = args.threads or (default_threads() if args.device == "cpu" else 1)
@@ -132,7 +135,6 @@ def main(argv=None) -> int:
                "dt": args.dt, "history": args.history, "params": p.as_dict()}
     peak, cpu = cpu_peak_flops(threads)
     results["cpu"] = cpu
-    ceiling = peak / FLOPS_PER_TERM
     print(f"hom.bench: point C (kappa={p.kappa:.3f}, beta={p.beta:.3f}, alpha_hat={p.alpha_hat:.4f}), "
           f"{args.trajectories} trajectories, dt={args.dt:g}, history={args.history:g}, "
           f"device={args.device}, threads={threads}")
@@ -144,9 +146,11 @@ def main(argv=None) -> int:
         per_traj_step = wall / (args.steps * args.trajectories)
         traj_per_s = 1.0 / (per_traj_step * t_end / args.dt)
         terms_per_s = terms / per_traj_step
+        ceiling = peak / FLOPS_PER_TERM[bessel]
         rows[label] = dict(wall_s=wall, kernel_share=share, terms_per_traj_step=terms,
                            traj_step_s=per_traj_step, trajectories_per_s_t250=traj_per_s,
                            trajectories_per_s_per_core=traj_per_s / threads, terms_per_s=terms_per_s,
+                           ceiling_terms_per_s=ceiling, flops_per_term=FLOPS_PER_TERM[bessel],
                            ceiling_fraction=terms_per_s / ceiling if args.device == "cpu" else None,
                            plan=plan.describe())
     ref_mod = None if args.no_reference else _load_reference()
@@ -160,7 +164,7 @@ def main(argv=None) -> int:
         for label in ("brute", "tiered"):
             rows[label]["ratio_to_numpy"] = ref_traj_step / rows[label]["traj_step_s"]
     results["rows"] = rows
-    results["ceiling_terms_per_s"] = ceiling
+    results["peak_flops"] = peak
     print(f"{'path':8s} {'traj/s (t=250)':>15s} {'per core':>10s} {'terms/s':>10s} {'terms/step':>11s} "
           f"{'kernel %':>9s} {'x numpy':>8s} {'of ceiling':>10s}")
     for label, r in rows.items():
@@ -172,9 +176,25 @@ def main(argv=None) -> int:
               f"{100 * r.get('kernel_share', float('nan')):9.1f} "
               f"{(ratio if ratio else float('nan')):8.1f} "
               f"{(100 * frac if frac else float('nan')):9.2f}%")
-    print(f"ceiling: {ceiling:.3g} terms/s = {peak:.3g} flop/s ({cpu}) / {FLOPS_PER_TERM:.0f} flop per term")
+    for label in ("brute", "tiered"):
+        r = rows[label]
+        print(f"ceiling ({label}): {r['ceiling_terms_per_s']:.3g} terms/s = {peak:.3g} flop/s ({cpu}) / "
+              f"{r['flops_per_term']:.0f} flop per term")
     for label in ("brute", "tiered"):
         print(f"{label} plan: {rows[label]['plan']}")
+    if args.scaling:
+        num = Numerics(dt=args.dt, history=args.history)
+        print(f"{'batch':>7s} {'us / traj-step':>15s} {'traj/s (t=250)':>15s} {'bytes / traj':>13s}")
+        results["scaling"] = []
+        for n in (100, 1000, 10000):
+            p_n, pos_n, vel_n = _launch(n)
+            steps = max(4, args.steps * args.trajectories // n)
+            wall, _, _, _ = time_engine(p_n, pos_n, vel_n, num, steps=steps, threads=threads,
+                                        device=args.device, repeats=max(1, args.repeats - 1))
+            per = wall / (steps * n)
+            mem = Ensemble(p_n, pos_n[:1], vel_n[:1], numerics=num, device=args.device).memory_bytes_per_trajectory
+            results["scaling"].append(dict(batch=n, traj_step_s=per, bytes_per_trajectory=mem))
+            print(f"{n:7d} {1e6 * per:15.3f} {1.0 / (per * t_end / args.dt):15.4g} {mem:13d}")
     if args.json:
         args.json.write_text(json.dumps(results, indent=2))
     return 0

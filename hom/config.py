@@ -55,7 +55,7 @@ SCHEMA: dict[str, dict[str, Key]] = {
     "run": {
         "realisations": Key(int, 90, "", "[1, 1000000]", "jittered launches per (point, tau)", 1, 1_000_000),
         "t_end": Key(_NUM, 250.0, "T_F M_e", "(0, 100000]", "end of each run", 0.0, 1e5),
-        "dt": Key(_NUM, 1.0 / 64.0, "T_F M_e", "(0, 0.5]", "time step", 0.0, 0.5),
+        "dt": Key(_NUM, 1.0 / 16.0, "T_F M_e", "(0, 0.5]", "time step (1/16: converged, see README)", 0.0, 0.5),
         "history": Key(_NUM, 20.0, "T_F M_e", "[1, 100]", "memory window of the history sum", 1.0, 100.0),
         "tiers": Key(str, "auto", "", "auto, brute", "history quadrature (auto: tiered to tol)",
                      choices=("auto", "brute")),

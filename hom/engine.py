@@ -21,7 +21,8 @@ from hom.errors import ParameterError
 from hom.params import ModelParams
 from hom.quadrature import HistoryPlan, auto_tiers, history_plan
 
-DEFAULT_DT = 1.0 / 64.0
+#: Converged for class probabilities (README, data/convergence): halving it changes none.
+DEFAULT_DT = 1.0 / 16.0
 #: History quadrature: "auto" (tiers from the tolerance) or "brute" (every step).
 DEFAULT_TIERS = "auto"
 #: Target relative error of the tiered history sum against the brute-force sum.

@@ -69,3 +69,12 @@ def test_notebook_runs_on_small_data(path, small_data):
 
 def test_every_notebook_has_a_test():
     assert {p.stem for p in NOTEBOOKS} == {"dips", "trajectories", "parameter_space", "beam_splitter", "calibration"}
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
+def test_notebook_is_paired_with_its_ipynb(path):
+    paired = path.with_suffix(".ipynb")
+    assert paired.exists(), f"run: jupytext --to ipynb {path.name}"
+    a = [c.source.strip() for c in jupytext.read(path).cells]
+    b = [c.source.strip() for c in nbformat.read(paired, as_version=4).cells]
+    assert a == b, f"{paired.name} is out of date: jupytext --sync {path.name}"

@@ -232,3 +232,40 @@ def test_diverging_chunk_is_marked_not_fatal(tmp_path, monkeypatch):
     assert ds.status.values[0, :, 0].tolist() == [1, 1]
     assert ds.status.values[0, :, 1].tolist() == [0, 0]
     assert np.all(ds.outcome.values[0, :, 0] == 7)
+
+
+def test_same_result_via_scheduler_address(tiny_run, tmp_path):
+    from dask.distributed import LocalCluster
+
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None,
+                      silence_logs=40) as cluster:
+        out = tmp_path / "sched.nc"
+        sweep.run_sweep(load_preset("tiny"), out, scheduler=cluster.scheduler_address, progress=False)
+    _same_data(open_sweep(tiny_run), open_sweep(out))
+
+
+def test_paper_presets_have_beta_at_least_3():
+    from hom.config import preset_names
+
+    for name in preset_names():
+        if name == "paper" or name.startswith("point_"):
+            for p in load_preset(name).points:
+                assert p["beta"] >= 3.0, (name, p["name"], p["beta"])
+    assert len(load_preset("paper").points) == 6
+
+
+def test_classifier_on_bound_states_found_by_the_engine():
+    # point C (model.md evidence; data/convergence): small orbits near tau = 0.8 lambda_F,
+    # large orbits near tau = 2.07 lambda_F
+    from hom.classify import Outcome
+
+    cfg = load_preset("quick").with_overrides(tau={"values": [0.7958, 2.0690]}, run={"realisations": 3},
+                                              output={"chunk_size": 3})
+    large = sweep.run_chunk(cfg.to_json(), sweep.Chunk(0, 1, 0, 3))
+    assert set(large["outcome"].tolist()) == {Outcome.ORBIT_LARGE}
+    assert np.all(large["settled"])
+    np.testing.assert_allclose(large["mean_separation"] / (2 * np.pi), 1.76, atol=0.05)
+    small = sweep.run_chunk(cfg.to_json(), sweep.Chunk(0, 0, 0, 3))
+    orbits = small["outcome"] == Outcome.ORBIT_SMALL
+    assert orbits.any()
+    np.testing.assert_allclose(small["mean_separation"][orbits] / (2 * np.pi), 0.75, atol=0.05)
