@@ -122,6 +122,15 @@ def bath_curves(*, drags=(0.17, 0.33), diameters_mm=(0.6, 0.7, 0.8, 0.9, 1.0), g
     return out
 
 
+def _edges(centres: np.ndarray) -> np.ndarray:
+    """Cell edges around sorted cell centres (for pcolormesh)."""
+    c = np.asarray(centres, dtype=float)
+    if len(c) == 1:
+        return np.array([c[0] * 0.9, c[0] * 1.1])
+    mid = 0.5 * (c[1:] + c[:-1])
+    return np.concatenate([[2 * c[0] - mid[0]], mid, [2 * c[-1] - mid[-1]]])
+
+
 def parameter_space_figure(curves: dict, *, sweeps=(), parallel=None, ax=None):
     """The beta-kappa plane: bath curves, beta = 2 and 3, class markers, unbinding region.
 
@@ -136,10 +145,15 @@ def parameter_space_figure(curves: dict, *, sweeps=(), parallel=None, ax=None):
     styles = {0.6: "-", 0.7: "--", 0.8: "-.", 0.9: ":", 1.0: "-"}
     colors = {0.17: "gold", 0.33: "darkred"}
     if parallel is not None:
-        prob = probabilities(parallel).probability.sel(outcome_class="uncorrelated").isel(tau=0)
-        unbind = prob.values > 0.5
-        ax.scatter(parallel.kappa.values[unbind], parallel.beta.values[unbind], s=260, marker="s",
-                   color="0.85", zorder=0, label="parallel walkers unbind (α̂ = 0)")
+        prob = probabilities(parallel).probability.sel(outcome_class="uncorrelated").isel(tau=0).values
+        kap, bet = parallel.kappa.values, parallel.beta.values
+        ks, bs = np.unique(kap), np.unique(bet)
+        grid = np.full((len(bs), len(ks)), np.nan)
+        for p, k, b in zip(prob, kap, bet):
+            grid[np.searchsorted(bs, b), np.searchsorted(ks, k)] = float(p > 0.5)
+        ax.pcolormesh(_edges(ks), _edges(bs), np.ma.masked_where(~(grid > 0), grid), cmap="Greys", vmin=0,
+                      vmax=4, shading="flat", zorder=0)
+        ax.plot([], [], "s", color="0.8", ms=10, label="parallel walkers unbind (α̂ = 0)")
     for (c, d), (k, b, _) in curves.items():
         ax.plot(k, b, color=colors.get(c, "k"), ls=styles.get(d, "-"), lw=2.2 if d == 1.0 else 1.1,
                 label=f"C = {c}, d = {d} mm")
@@ -156,10 +170,14 @@ def parameter_space_figure(curves: dict, *, sweeps=(), parallel=None, ax=None):
             for f in fams:
                 m, col = FAMILY_MARKER[f]
                 ax.plot(kap, bet, m, color=col, ms=9, mfc="none", mew=1.6)
-            ax.annotate(name, (kap, bet), textcoords="offset points", xytext=(5, 4), fontsize=8)
+            if len(name) <= 2:  # label the paper's points A-F only
+                ax.annotate(name, (kap, bet), textcoords="offset points", xytext=(5, 4), fontsize=9,
+                            fontweight="bold")
     ax.set_xlabel("κ")
     ax.set_ylabel("β")
     ax.set_yscale("log")
+    ax.set_xlim(0.0, 2.0)
+    ax.set_ylim(1.5, 30.0)
     ax.legend(fontsize=6.5, ncol=2, loc="upper right")
     fig.tight_layout()
     return fig

@@ -50,6 +50,6 @@ def test_bessel_table_alone_is_far_more_accurate():
     bp = from_bath(**PAPER_POINTS["C"], drag=0.17)
     p = bp.params
     pos, vel = hom_launch(6.0, p.speed, d_hat=bp.d_hat, seed=2, realisations=np.arange(4))
-    worst, _ = _max_relative_force_error(p, pos * 0.1, vel, checks=4, every=3.0,
-                                         candidates=[Numerics(tiers="brute", bessel="table")])
+    worst, _ = _max_relative_force_error(p, pos * 0.1, vel, checks=4, every=3.0, dt=1 / 16,
+                                         candidates=[Numerics(dt=1 / 16, tiers="brute", bessel="table")])
     assert max(worst.values()) <= 1e-8

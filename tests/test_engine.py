@@ -138,7 +138,7 @@ def test_wavefield_of_a_steady_walker_matches_quadrature(point_c):
 
     p = point_c
     v = p.speed
-    ens = Ensemble(p, np.array([[[0.0, 0.0]]]), np.array([[[v, 0.0]]]), numerics=Numerics(bessel="exact"))
+    ens = Ensemble(p, np.array([[[0.0, 0.0]]]), np.array([[[v, 0.0]]]), numerics=Numerics(dt=1 / 64, bessel="exact"))
     xs, ys = np.array([-3.0, 0.0, 2.5]), np.array([0.0, 1.5])
     h = ens.wavefield(xs, ys)
     eps = 1 / p.memory
