@@ -269,3 +269,26 @@ def test_classifier_on_bound_states_found_by_the_engine():
     orbits = small["outcome"] == Outcome.ORBIT_SMALL
     assert orbits.any()
     np.testing.assert_allclose(small["mean_separation"][orbits] / (2 * np.pi), 0.75, atol=0.05)
+
+
+@pytest.mark.parametrize(
+    "point, tau, realisation, expected, paper_distances",
+    [
+        (3, 8, 5, "chase_circular", (1.3, 2.0)),  # paper: circular chasers at d ~ 1.3 or 2 lambda_F
+        (3, 9, 0, "chase_straight", (3.0, 4.0)),  # paper: straight chasers at d ~ 3 or 4
+        (0, 0, 0, "promenade_asymmetric", None),
+        (5, 0, 0, "promenade_symmetric", None),
+    ],
+)
+def test_engine_bound_states_of_the_paper_presets(point, tau, realisation, expected, paper_distances):
+    # cases found in data/paper.nc; rerun from the preset and checked against the paper's distances
+    from hom.classify import Outcome
+
+    cfg = load_preset("paper")
+    r = sweep.run_chunk(cfg.to_json(), sweep.Chunk(point, tau, realisation, realisation + 1))
+    assert Outcome(r["outcome"][0]).label == expected
+    d = r["mean_separation"][0] / (2 * np.pi)
+    if paper_distances:
+        assert min(abs(d - p) for p in paper_distances) < 0.2, d
+    else:
+        assert 0.3 < d < 1.5  # side by side, within a wavelength or so
