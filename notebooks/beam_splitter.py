@@ -22,8 +22,18 @@
 # %% tags=["parameters"]
 WITHOUT = "../data/paper.nc"
 WITH = "../data/splitter.nc"
+REGENERATE = False  # True: (re)run the full-scale sweeps first (resumable; see README for times)
 POINT = "C"
 FIGURE = None
+
+
+# %%
+if REGENERATE:
+    from hom.config import load_preset
+    from hom.sweep import run_sweep
+
+    run_sweep(load_preset("paper"), WITHOUT, resume=True)
+    run_sweep(load_preset("splitter"), WITH, resume=True)
 
 # %%
 import matplotlib.pyplot as plt  # noqa: E402

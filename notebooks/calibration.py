@@ -24,6 +24,15 @@
 
 # %% tags=["parameters"]
 DATASET = "../data/calibration.nc"
+REGENERATE = False  # True: (re)run the full-scale sweeps first (resumable; see README for times)
+
+
+# %%
+if REGENERATE:
+    from hom.config import load_preset
+    from hom.sweep import run_sweep
+
+    run_sweep(load_preset("calibration"), DATASET, resume=True)
 
 # %%
 import pandas as pd  # noqa: E402

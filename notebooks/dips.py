@@ -21,7 +21,16 @@
 
 # %% tags=["parameters"]
 DATASET = "../data/paper.nc"  # made by: python -m hom.sweep --preset paper --out data/paper.nc
+REGENERATE = False  # True: (re)run the full-scale sweeps first (resumable; see README for times)
 FIGURE = None  # e.g. "../data/figures/dips.png" to save the figure
+
+
+# %%
+if REGENERATE:
+    from hom.config import load_preset
+    from hom.sweep import run_sweep
+
+    run_sweep(load_preset("paper"), DATASET, resume=True)
 
 # %%
 import pandas as pd  # noqa: E402

@@ -22,7 +22,18 @@
 # %% tags=["parameters"]
 SWEEPS = ["../data/parameter_space.nc", "../data/paper.nc"]
 PARALLEL = "../data/parallel.nc"
+REGENERATE = False  # True: (re)run the full-scale sweeps first (resumable; see README for times)
 FIGURE = None
+
+
+# %%
+if REGENERATE:
+    from hom.config import load_preset
+    from hom.sweep import run_sweep
+
+    run_sweep(load_preset("parameter_space"), SWEEPS[0], resume=True)
+    run_sweep(load_preset("paper"), SWEEPS[1], resume=True)
+    run_sweep(load_preset("parallel"), PARALLEL, resume=True)
 
 # %%
 import pandas as pd  # noqa: E402

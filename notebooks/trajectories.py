@@ -20,9 +20,19 @@
 
 # %% tags=["parameters"]
 DATASETS = ["../data/paper.nc", "../data/calibration.nc"]  # sweeps to take examples from
+REGENERATE = False  # True: (re)run the full-scale sweeps first (resumable; see README for times)
 EVERY = 0.5  # trajectory sampling [T_F M_e]
 WAVE_TIME = None  # time of the wavefield snapshot [T_F M_e]; None: the run's end
 FIGURE = None
+
+
+# %%
+if REGENERATE:
+    from hom.config import load_preset
+    from hom.sweep import run_sweep
+
+    run_sweep(load_preset("paper"), DATASETS[0], resume=True)
+    run_sweep(load_preset("calibration"), DATASETS[1], resume=True)
 
 # %%
 import hom.analysis as analysis  # noqa: E402
