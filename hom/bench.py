@@ -94,12 +94,8 @@ def time_engine(p, pos, vel, numerics: Numerics, *, steps: int, threads: int, de
         walls.append(time.perf_counter() - t0)
         kernel.append(max(k_times))
     plan = ens_list[0].plan
-    terms = 2 * p_drop(pos) ** 2 * plan.terms_per_source
+    terms = 2 * pos.shape[1] ** 2 * plan.terms_per_source  # 2 Heun stages x droplet pairs
     return statistics.median(walls[1:]), statistics.median(kernel[1:]) / statistics.median(walls[1:]), terms, plan
-
-
-def p_drop(pos) -> int:
-    return pos.shape[1]
 
 
 def time_reference(ref_mod, p, pos, vel, numerics: Numerics, *, steps: int, repeats: int) -> float:

@@ -257,14 +257,13 @@ class Ensemble:
         return 16 * self.n_drop * (self.plan.capacity + 6) + 4 * (1 + 2 * self.n_drop)
 
 
-def record_schedule(t_end: float, dt: float, record_every: float, record_from: float = 0.0):
-    """Steps between records: list of (n_steps, time after them). The first record is t = 0."""
+def record_schedule(t_end: float, dt: float, record_every: float):
+    """(total steps, record steps): every ``record_every`` from t = 0, and the last step."""
     n_total = int(round(t_end / dt))
     if not math.isclose(n_total * dt, t_end, rel_tol=0, abs_tol=1e-9 * max(1.0, t_end)):
         raise ParameterError(f"t_end = {t_end} must be a multiple of dt = {dt}")
     every = max(1, int(round(record_every / dt)))
-    first = int(math.ceil(record_from / dt - 1e-9))
-    marks = sorted({n for n in range(0, n_total + 1, every) if n >= first} | {n_total})
+    marks = sorted(set(range(0, n_total + 1, every)) | {n_total})
     return n_total, marks
 
 

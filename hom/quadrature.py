@@ -20,7 +20,8 @@ import numpy as np
 _GREGORY = (1 / 12, -1 / 24, 19 / 720, -3 / 160, 863 / 60480)
 #: Fewest intervals a tier may have (its two corrected ends must fit).
 MIN_INTERVALS = 8
-#: Empirical constant of the tier error model err = C exp(-z) (h w)^6 (tests/test_quadrature.py).
+#: Constant of the tier error model err = C exp(-z) (h w)^6, bounding the rule on exp(-z) cos(w z)
+#: (tests/test_quadrature.py); the margin on real trajectories is in tests/test_accuracy_guard.py.
 ERROR_CONSTANT = 0.02
 #: Coarsest spacing allowed, as h * w: well inside the Nyquist limit pi of the integrand.
 MAX_H_OMEGA = 2.0
@@ -72,10 +73,6 @@ class HistoryPlan:
     corr: np.ndarray
     inv_zeps: np.ndarray
     capacity: int
-
-    @property
-    def is_brute_force(self) -> bool:
-        return len(self.tier_stride) == 1 and self.tier_stride[0] == 1
 
     @property
     def terms_per_source(self) -> float:

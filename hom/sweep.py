@@ -145,9 +145,6 @@ class PartStore:
         self.dir = Path(str(out) + ".parts")
         self.digest = hashlib.sha256(cfg.to_json().encode()).hexdigest()
 
-    def exists(self) -> bool:
-        return self.dir.exists()
-
     def open(self, *, resume: bool) -> None:
         manifest = self.dir / "manifest.json"
         if self.dir.exists():

@@ -116,3 +116,11 @@ def test_paper_points_walk_with_default_constants():
     for name, pt in PAPER_POINTS.items():
         p = from_bath(**pt, drag=0.17).params
         assert p.beta >= 3.0, name
+
+
+def test_bath_point_reports_dimensional_intermediates():
+    bp = from_bath(diameter_mm=0.7, gamma_ratio=0.85, drag=0.17)
+    inter = bp.intermediates()
+    assert set(inter) == {"mass", "drag_coefficient", "amplitude", "effective_viscosity", "alpha"}
+    assert inter["mass"] == pytest.approx(4 / 3 * math.pi * (0.35e-3) ** 3 * 949.0)
+    assert bp.d_hat == pytest.approx(0.7 / 4.75)

@@ -1,0 +1,21 @@
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_bench_runs_and_reports_every_number(tmp_path):
+    # a smoke test of the command only: speed itself is never asserted in tests
+    out = tmp_path / "bench.json"
+    res = subprocess.run([sys.executable, "-m", "hom.bench", "--trajectories", "4", "--steps", "4",
+                          "--reference-steps", "1", "--repeats", "1", "--json", str(out)],
+                         capture_output=True, text=True, timeout=300, cwd=ROOT)
+    assert res.returncode == 0, res.stderr
+    data = json.loads(out.read_text())
+    for row in ("brute", "tiered", "numpy"):
+        assert data["rows"][row]["trajectories_per_s_t250"] > 0
+    for key in ("terms_per_s", "kernel_share", "ratio_to_numpy", "ceiling_fraction"):
+        assert key in data["rows"]["tiered"]
+    assert "ceiling" in res.stdout and "x numpy" in res.stdout
