@@ -118,6 +118,27 @@ def bessel_table(spacing: float = BESSEL_TABLE_SPACING, x_max: float = BESSEL_TA
     return np.stack([j0, -j1, j1x, dj1x], axis=1)
 
 
+def quadrature_struct(plan: HistoryPlan, numerics: Numerics, params: ModelParams, device: str):
+    """The kernels' :class:`kernels.walker.HistoryQuadrature` for a plan, on ``device``."""
+    from kernels import walker
+
+    q = walker.HistoryQuadrature()
+    q.tier_start = wp.array(plan.tier_start, dtype=int, device=device)
+    q.tier_stride = wp.array(plan.tier_stride, dtype=int, device=device)
+    q.n_last = int(plan.n_last)
+    q.corr = wp.array(plan.corr, dtype=wp.float64, device=device)
+    q.dt = float(numerics.dt)
+    q.inv_zeps = wp.array(plan.inv_zeps, dtype=wp.float64, device=device)
+    q.alpha_hat = float(params.alpha_hat)
+    if numerics.bessel == "table":
+        q.table = wp.array(bessel_table(), dtype=wp.vec4d, device=device)
+        q.inv_delta = 1.0 / BESSEL_TABLE_SPACING
+    else:
+        q.table = wp.zeros(1, dtype=wp.vec4d, device=device)
+        q.inv_delta = 0.0
+    return q
+
+
 class Ensemble:
     """A batch of independent trajectories of n droplets on one Warp device.
 
@@ -168,17 +189,7 @@ class Ensemble:
         self.split_flip = wp.array(np.asarray(flips, dtype=np.int32), dtype=int, device=dev)
         self.split_done = wp.zeros((n_traj, n_drop), dtype=int, device=dev)
         self.split_halfwidth = float(split_halfwidth)
-        p = self.plan
-        self._tier_start = wp.array(p.tier_start, dtype=int, device=dev)
-        self._tier_stride = wp.array(p.tier_stride, dtype=int, device=dev)
-        self._corr = wp.array(p.corr, dtype=wp.float64, device=dev)
-        self._inv_zeps = wp.array(p.inv_zeps, dtype=wp.float64, device=dev)
-        if numerics.bessel == "table":
-            self._table = wp.array(bessel_table(), dtype=wp.vec4d, device=dev)
-            self._inv_delta = 1.0 / BESSEL_TABLE_SPACING
-        else:
-            self._table = wp.zeros(1, dtype=wp.vec4d, device=dev)
-            self._inv_delta = 0.0
+        self._quadrature = quadrature_struct(self.plan, numerics, params, dev)
         speed = params.speed if params.walks else 1.0
         self.speed_limit = SPEED_LIMIT_FACTOR * max(speed, 1.0)
         wp.launch(walker.fill_straight_history, dim=(n_traj, n_drop, cap),
@@ -193,36 +204,27 @@ class Ensemble:
         """Advance every trajectory by n_steps time steps (one kernel launch)."""
         if n_steps <= 0:
             return
-        p, prm = self.plan, self.params
+        prm = self.params
         wp.launch(
             self._kernel,
             dim=self.n_traj,
             inputs=[
                 self.pos, self.vel, self.hist, self.force0, self.pos_pred, self.vel_pred,
-                self.status, self.split_flip, self.split_done,
-                self.step, n_steps, self.numerics.dt, prm.kappa, prm.beta, prm.alpha_hat,
-                self._tier_start, self._tier_stride, p.n_last, self._corr, self._inv_zeps, self.speed_limit, self.split_halfwidth, self._table, self._inv_delta,
+                self.status, self.split_flip, self.split_done, self.step, n_steps,
+                prm.kappa, prm.beta, self._quadrature, self.speed_limit, self.split_halfwidth,
             ],
             device=self.device,
         )
         self.step += n_steps
 
-    def _quadrature_inputs(self, numerics: Numerics | None):
-        """Warp inputs of a quadrature over this ensemble's stored history."""
-        numerics = numerics or self.numerics
+    def _quadrature_for(self, numerics: Numerics | None):
+        """A quadrature over this ensemble's stored history: its own, or that of ``numerics``."""
+        if numerics is None:
+            return self._quadrature
         plan = numerics.plan(self.params)
         if plan.capacity > self.plan.capacity:
             raise ParameterError("numerics: that quadrature needs a longer history than is stored")
-        dev = self.device
-        if numerics.bessel == "table":
-            table = wp.array(bessel_table(), dtype=wp.vec4d, device=dev)
-            inv_delta = 1.0 / BESSEL_TABLE_SPACING
-        else:
-            table, inv_delta = wp.zeros(1, dtype=wp.vec4d, device=dev), 0.0
-        inv_zeps = np.resize(plan.inv_zeps, self.plan.capacity + 1)
-        return [wp.array(plan.tier_start, dtype=int, device=dev), wp.array(plan.tier_stride, dtype=int, device=dev),
-                plan.n_last, wp.array(plan.corr, dtype=wp.float64, device=dev), numerics.dt,
-                wp.array(inv_zeps, dtype=wp.float64, device=dev), table, inv_delta]
+        return quadrature_struct(plan, numerics, self.params, self.device)
 
     def force(self, numerics: Numerics | None = None) -> np.ndarray:
         """Wave force [trajectory, droplet, 2] on each droplet now, from the stored history,
@@ -231,8 +233,8 @@ class Ensemble:
 
         out = wp.zeros((self.n_traj, self.n_drop), dtype=wp.vec2d, device=self.device)
         wp.launch(walker.evaluate_force, dim=(self.n_traj, self.n_drop),
-                  inputs=[self.pos, self.hist, self.step, self.params.beta, self.params.alpha_hat,
-                          *self._quadrature_inputs(numerics), out], device=self.device)
+                  inputs=[self.pos, self.hist, self.step, self.params.beta, self._quadrature_for(numerics), out],
+                  device=self.device)
         return out.numpy()
 
     def wavefield(self, x, y, *, trajectory: int = 0, numerics: Numerics | None = None) -> np.ndarray:
@@ -243,8 +245,8 @@ class Ensemble:
         pts = wp.array(np.stack([xx.ravel(), yy.ravel()], -1), dtype=wp.vec2d, device=self.device)
         out = wp.zeros(pts.shape[0], dtype=wp.float64, device=self.device)
         wp.launch(walker.evaluate_height, dim=pts.shape[0],
-                  inputs=[pts, int(trajectory), self.pos, self.hist, self.step, self.params.alpha_hat,
-                          *self._quadrature_inputs(numerics), out], device=self.device)
+                  inputs=[pts, int(trajectory), self.pos, self.hist, self.step, self._quadrature_for(numerics), out],
+                  device=self.device)
         return out.numpy().reshape(xx.shape)
 
     def state(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -19,6 +19,27 @@ STATUS_OK = wp.constant(0)
 STATUS_DIVERGED = wp.constant(1)
 
 
+@wp.struct
+class HistoryQuadrature:
+    """How the history integral is summed (hom.quadrature.HistoryPlan) and the wave's damping.
+
+    tier_start, tier_stride: first lag and spacing of each tier [steps]; n_last: intervals of the
+    last tier; corr: end correction of the trapezoid weights; dt [T_F M_e];
+    inv_zeps[l] = 1 / (l dt + 1/M_e); alpha_hat: spatial damping; table: (J0, J0', J1/x, (J1/x)')
+    at x = k / inv_delta, used when inv_delta > 0 (else the exact Bessel functions).
+    """
+
+    tier_start: wp.array(dtype=int)
+    tier_stride: wp.array(dtype=int)
+    n_last: int
+    corr: wp.array(dtype=wp.float64)
+    dt: wp.float64
+    inv_zeps: wp.array(dtype=wp.float64)
+    alpha_hat: wp.float64
+    table: wp.array(dtype=wp.vec4d)
+    inv_delta: wp.float64
+
+
 @wp.func
 def bessel_table(x: wp.float64, table: wp.array(dtype=wp.vec4d), inv_delta: wp.float64) -> wp.vec2d:
     """(J0(x), J1(x)/x) by cubic Hermite interpolation of ``table`` (values and x-derivatives at
@@ -41,27 +62,27 @@ def bessel_table(x: wp.float64, table: wp.array(dtype=wp.vec4d), inv_delta: wp.f
 
 
 @wp.func
-def wave_push(d: wp.vec2d, a: wp.float64, alpha_on: int, table: wp.array(dtype=wp.vec4d),
-              inv_delta: wp.float64, height: int) -> wp.vec2d:
+def wave_push(d: wp.vec2d, a: wp.float64, q: HistoryQuadrature, height: int) -> wp.vec2d:
     """-grad_r of J0(|r - p|) exp(-a |r - p|^2) at r - p = d (a = alpha_hat / (z + eps)).
 
     = d * (J1(rho)/rho + 2 a J0(rho)) * exp(-a rho^2): regular at rho = 0, where it vanishes.
     With ``height`` != 0, the wave itself instead: (J0(rho) exp(-a rho^2), 0).
-    Bessel functions from ``table`` when inv_delta > 0, else exact.
+    Bessel functions from ``q.table`` when q.inv_delta > 0, else exact.
     """
     rho2 = wp.dot(d, d)
     rho = wp.sqrt(rho2)
     b = wp.vec2d()
-    if inv_delta > wp.float64(0.0):
-        b = bessel_table(rho, table, inv_delta)
+    if q.inv_delta > wp.float64(0.0):
+        b = bessel_table(rho, q.table, q.inv_delta)
     else:
         b = bessel_j0_j1x(rho)
+    damped = q.alpha_hat > wp.float64(0.0)
     if height != 0:
         g = b[0]
-        if alpha_on != 0:
+        if damped:
             g = g * wp.exp(-a * rho2)
         return wp.vec2d(g, wp.float64(0.0))
-    if alpha_on == 0:
+    if not damped:
         return d * b[1]
     return d * ((b[1] + wp.float64(2.0) * a * b[0]) * wp.exp(-a * rho2))
 
@@ -86,17 +107,7 @@ def history_force(
     eval_pos: wp.array2d(dtype=wp.vec2d),
     hist: wp.array3d(dtype=wp.vec2d),
     step: int,
-    n_drop: int,
-    tier_start: wp.array(dtype=int),
-    tier_stride: wp.array(dtype=int),
-    n_last: int,
-    corr: wp.array(dtype=wp.float64),
-    dt: wp.float64,
-    inv_zeps: wp.array(dtype=wp.float64),
-    alpha_hat: wp.float64,
-    alpha_on: int,
-    table: wp.array(dtype=wp.vec4d),
-    inv_delta: wp.float64,
+    q: HistoryQuadrature,
     height: int,
 ) -> wp.vec2d:
     """Sum over all droplets' pasts of the wave push on droplet i at r, at absolute step ``step``
@@ -109,18 +120,20 @@ def history_force(
     trapezoid rule; the last tier has n_last intervals and a plain cut. Returns force / beta.
     """
     cap = hist.shape[2]
-    n_tiers = tier_stride.shape[0]
+    n_drop = eval_pos.shape[1]
+    n_tiers = q.tier_stride.shape[0]
+    dt = q.dt
     total = wp.vec2d(wp.float64(0.0), wp.float64(0.0))
     for j in range(n_drop):
         acc = wp.vec2d(wp.float64(0.0), wp.float64(0.0))
         l_start = int(0)
         for k in range(n_tiers):
-            m = tier_stride[k]
+            m = q.tier_stride[k]
             far_end = int(1)
-            n = n_last
+            n = q.n_last
             if k + 1 < n_tiers:
-                nxt = tier_start[k + 1]
-                m_next = tier_stride[k + 1]
+                nxt = q.tier_start[k + 1]
+                m_next = q.tier_stride[k + 1]
                 l_end = nxt + (step - nxt) % m_next  # first lag >= nxt on the next tier's grid
                 n = (l_end - l_start) / m
             else:
@@ -131,12 +144,12 @@ def history_force(
             slot = (step - l_start) % cap
             for idx in range(n + 1):
                 lag = l_start + idx * m
-                w = h * gregory_weight(idx, n, far_end, corr) * decay
+                w = h * gregory_weight(idx, n, far_end, q.corr) * decay
                 if lag == 0:
                     if j != i:  # the self term vanishes at lag 0
-                        acc += w * wave_push(r - eval_pos[b, j], alpha_hat * inv_zeps[0], alpha_on, table, inv_delta, height)
+                        acc += w * wave_push(r - eval_pos[b, j], q.alpha_hat * q.inv_zeps[0], q, height)
                 else:
-                    acc += w * wave_push(r - hist[b, j, slot], alpha_hat * inv_zeps[lag], alpha_on, table, inv_delta, height)
+                    acc += w * wave_push(r - hist[b, j, slot], q.alpha_hat * q.inv_zeps[lag], q, height)
                 decay *= step_decay
                 slot -= m
                 if slot < 0:
@@ -173,19 +186,11 @@ def advance_heun(
     split_done: wp.array2d(dtype=int),
     step0: int,
     n_steps: int,
-    dt: wp.float64,
     kappa: wp.float64,
     beta: wp.float64,
-    alpha_hat: wp.float64,
-    tier_start: wp.array(dtype=int),
-    tier_stride: wp.array(dtype=int),
-    n_last: int,
-    corr: wp.array(dtype=wp.float64),
-    inv_zeps: wp.array(dtype=wp.float64),
+    q: HistoryQuadrature,
     speed_limit: wp.float64,
     split_halfwidth: wp.float64,
-    table: wp.array(dtype=wp.vec4d),
-    inv_delta: wp.float64,
 ):
     """Advance trajectory b by n_steps modified-Euler (Heun) steps from absolute step step0.
 
@@ -199,15 +204,12 @@ def advance_heun(
         return
     n_drop = pos.shape[1]
     cap = hist.shape[2]
-    alpha_on = int(0)
-    if alpha_hat > wp.float64(0.0):
-        alpha_on = 1
+    dt = q.dt
     inv_kappa = wp.float64(1.0) / kappa
     half_dt = wp.float64(0.5) * dt
     for n in range(step0, step0 + n_steps):
         for i in range(n_drop):
-            f = beta * history_force(b, i, pos[b, i], pos, hist, n, n_drop, tier_start, tier_stride,
-                                     n_last, corr, dt, inv_zeps, alpha_hat, alpha_on, table, inv_delta, 0)
+            f = beta * history_force(b, i, pos[b, i], pos, hist, n, q, 0)
             acc = (f - vel[b, i]) * inv_kappa
             force0[b, i] = acc
             pos_pred[b, i] = pos[b, i] + dt * vel[b, i]
@@ -216,8 +218,7 @@ def advance_heun(
             hist[b, i, n % cap] = pos[b, i]
         bad = int(0)
         for i in range(n_drop):
-            f = beta * history_force(b, i, pos_pred[b, i], pos_pred, hist, n + 1, n_drop, tier_start,
-                                     tier_stride, n_last, corr, dt, inv_zeps, alpha_hat, alpha_on, table, inv_delta, 0)
+            f = beta * history_force(b, i, pos_pred[b, i], pos_pred, hist, n + 1, q, 0)
             acc = (f - vel_pred[b, i]) * inv_kappa
             v_new = vel[b, i] + half_dt * (force0[b, i] + acc)
             pos[b, i] = pos[b, i] + half_dt * (vel[b, i] + vel_pred[b, i])
@@ -248,24 +249,12 @@ def evaluate_force(
     hist: wp.array3d(dtype=wp.vec2d),
     step: int,
     beta: wp.float64,
-    alpha_hat: wp.float64,
-    tier_start: wp.array(dtype=int),
-    tier_stride: wp.array(dtype=int),
-    n_last: int,
-    corr: wp.array(dtype=wp.float64),
-    dt: wp.float64,
-    inv_zeps: wp.array(dtype=wp.float64),
-    table: wp.array(dtype=wp.vec4d),
-    inv_delta: wp.float64,
+    q: HistoryQuadrature,
     force: wp.array2d(dtype=wp.vec2d),
 ):
     """Wave force F = -beta grad h on every droplet at its position now (absolute step ``step``)."""
     b, i = wp.tid()
-    alpha_on = int(0)
-    if alpha_hat > wp.float64(0.0):
-        alpha_on = 1
-    force[b, i] = beta * history_force(b, i, pos[b, i], pos, hist, step, pos.shape[1], tier_start, tier_stride,
-                                       n_last, corr, dt, inv_zeps, alpha_hat, alpha_on, table, inv_delta, 0)
+    force[b, i] = beta * history_force(b, i, pos[b, i], pos, hist, step, q, 0)
 
 
 @wp.kernel
@@ -275,22 +264,9 @@ def evaluate_height(
     pos: wp.array2d(dtype=wp.vec2d),
     hist: wp.array3d(dtype=wp.vec2d),
     step: int,
-    alpha_hat: wp.float64,
-    tier_start: wp.array(dtype=int),
-    tier_stride: wp.array(dtype=int),
-    n_last: int,
-    corr: wp.array(dtype=wp.float64),
-    dt: wp.float64,
-    inv_zeps: wp.array(dtype=wp.float64),
-    table: wp.array(dtype=wp.vec4d),
-    inv_delta: wp.float64,
+    q: HistoryQuadrature,
     out: wp.array(dtype=wp.float64),
 ):
     """Wave height h(r) of trajectory b at each of ``points`` now (model.md section 1)."""
     k = wp.tid()
-    alpha_on = int(0)
-    if alpha_hat > wp.float64(0.0):
-        alpha_on = 1
-    h = history_force(b, -1, points[k], pos, hist, step, pos.shape[1], tier_start, tier_stride, n_last, corr, dt,
-                      inv_zeps, alpha_hat, alpha_on, table, inv_delta, 1)
-    out[k] = h[0]
+    out[k] = history_force(b, -1, points[k], pos, hist, step, q, 1)[0]
