@@ -82,7 +82,8 @@ def dip_figure(ds, *, ncols: int = 3, show_unresolved: bool = True):
 
 
 def trajectory_figure(cases: dict, *, ncols: int = 4, d_hat: float | None = None):
-    """One panel per class. cases: {class label: (x, y)} with x, y [droplet, time] in 1/k_F."""
+    """One panel per class. cases: {class label: (x, y)} or {label: (x, y, d_hat)}, x and y
+    [droplet, time] in 1/k_F; each panel gets the droplet diameter bar (its own d_hat or ``d_hat``)."""
     n = len(cases)
     ncols = min(ncols, n)
     nrows = int(math.ceil(n / ncols))
@@ -91,7 +92,9 @@ def trajectory_figure(cases: dict, *, ncols: int = 4, d_hat: float | None = None
         if k >= n:
             ax.axis("off")
             continue
-        label, (x, y) = list(cases.items())[k]
+        label, case = list(cases.items())[k]
+        x, y = case[0], case[1]
+        bar = case[2] if len(case) > 2 else d_hat
         for j, color in zip(range(x.shape[0]), ("tab:blue", "tab:orange")):
             ax.plot(x[j] / LAMBDA_F, y[j] / LAMBDA_F, color=color, lw=1.0)
             ax.plot(x[j, -1] / LAMBDA_F, y[j, -1] / LAMBDA_F, "o", color=color, ms=3)
@@ -99,8 +102,8 @@ def trajectory_figure(cases: dict, *, ncols: int = 4, d_hat: float | None = None
         ax.set_title(f"({chr(ord('a') + k)}) {PRETTY.get(label, label)}", fontsize=9)
         ax.set_xlabel("x (λ_F)")
         ax.set_ylabel("y (λ_F)")
-        if d_hat is not None:
-            _diameter_bar(ax, d_hat)
+        if bar is not None:
+            _diameter_bar(ax, bar)
     fig.tight_layout()
     return fig
 

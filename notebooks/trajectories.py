@@ -44,14 +44,14 @@ for path in DATASETS:
     for label, (p, t, r) in analysis.representatives(ds).items():
         if label not in cases:
             x, y, _ = analysis.resimulate(ds, p, t, r, every=EVERY)
-            cases[label] = (x, y)
+            cases[label] = (x, y, float(ds.d_hat.values[p]))  # the panel's droplet diameter bar
             sources[label] = (path, str(ds.point_name.values[p]), float(ds.tau.values[t]), r)
 for label, src in sources.items():
     print(f"{label:22s} from {src[0]} point {src[1]} tau = {src[2]:.2f} lambda_F realisation {src[3]}")
 
 # %%
 order = [c for c in analysis.CLASSES if c in cases]
-fig = plots.trajectory_figure({c: cases[c] for c in order}, d_hat=float(ds.d_hat.values[0]))
+fig = plots.trajectory_figure({c: cases[c] for c in order})
 if FIGURE:
     fig.savefig(FIGURE, dpi=150)
 

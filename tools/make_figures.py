@@ -29,7 +29,7 @@ def main():
         for label, (p, t, r) in analysis.representatives(ds).items():
             if label not in cases:
                 x, y, _ = analysis.resimulate(ds, p, t, r, every=0.5)
-                cases[label] = (x, y)
+                cases[label] = (x, y, float(ds.d_hat.values[p]))
                 print(f"{label}: {path} point {ds.point_name.values[p]} tau {float(ds.tau[t]):.2f} realisation {r}")
     order = [c for c in analysis.CLASSES if c in cases]
     plots.trajectory_figure({c: cases[c] for c in order}).savefig(OUT / "trajectories.png", dpi=110)
