@@ -53,3 +53,30 @@ def test_bessel_table_alone_is_far_more_accurate():
     worst, _ = _max_relative_force_error(p, pos * 0.1, vel, checks=4, every=3.0, dt=1 / 16,
                                          candidates=[Numerics(dt=1 / 16, tiers="brute", bessel="table")])
     assert max(worst.values()) <= 1e-8
+
+
+def test_default_quadrature_within_1e6_in_bound_states():
+    # late-time bound pairs of the paper preset (data/paper.nc): a large orbit at C, symmetric
+    # promenaders at F, a circular chaser at D; run with the brute-force sum, then compared
+    from hom.config import load_preset
+    from hom.params import ModelParams
+    from hom.sweep import Chunk, chunk_launch
+
+    cfg = load_preset("paper")
+    dt = cfg.section("run")["dt"]
+    for point, tau, realisation in ((2, 13, 0), (5, 0, 0), (3, 8, 5)):
+        pt = cfg.points[point]
+        p = ModelParams(kappa=pt["kappa"], beta=pt["beta"], alpha_hat=pt["alpha_hat"], memory=pt["memory"])
+        pos, vel, _ = chunk_launch(cfg, Chunk(point, tau, realisation, realisation + 1))
+        worst = 0.0
+        ens = Ensemble(p, pos, vel, numerics=Numerics(dt=dt, tiers="brute", bessel="exact", history=21.0))
+        ens.advance(int(round(200.0 / dt)))
+        for _ in range(3):
+            ens.advance(int(round(10.0 / dt)))
+            ref = ens.force(Numerics(dt=dt, tiers="brute", bessel="exact"))
+            err = np.linalg.norm(ens.force(Numerics(dt=dt)) - ref, axis=-1) / np.linalg.norm(ref, axis=-1)
+            worst = max(worst, float(err.max()))
+            r, _, _ = ens.state()
+            assert np.linalg.norm(r[0, 0] - r[0, 1]) < 30.0  # still bound
+        print(point, worst)
+        assert worst <= 1e-6, (point, worst)
