@@ -237,17 +237,13 @@ def wavefield_at(ds: xr.Dataset, point: int, tau: int, realisation: int, *, time
     the droplet positions [droplet, 2].
     """
     from hom.config import resolve
-    from hom.engine import Ensemble, Numerics
-    from hom.params import ModelParams
-    from hom.sweep import Chunk, chunk_launch
+    from hom.engine import Ensemble
+    from hom.sweep import Chunk, chunk_launch, point_params, run_numerics
 
     cfg = resolve(config_of(ds)["raw"])
     run = cfg.section("run")
-    pt = cfg.points[point]
-    params = ModelParams(kappa=pt["kappa"], beta=pt["beta"], alpha_hat=pt["alpha_hat"], memory=pt["memory"])
-    numerics = Numerics(dt=run["dt"], history=run["history"], tiers=run["tiers"], tol=run["tol"], bessel=run["bessel"])
     pos, vel, _ = chunk_launch(cfg, Chunk(point, tau, realisation, realisation + 1))
-    ens = Ensemble(params, pos, vel, numerics=numerics, device=run["device"])
+    ens = Ensemble(point_params(cfg, point), pos, vel, numerics=run_numerics(cfg), device=run["device"])
     ens.advance(int(round(time / run["dt"])))
     p, _, _ = ens.state()
     centre = p[0].mean(axis=0)

@@ -57,8 +57,18 @@ def plan_chunks(cfg: SweepConfig) -> list[Chunk]:
             for p in range(len(cfg.points)) for t in range(len(cfg.taus)) for a in range(0, n_real, size)]
 
 
-def _params(point: dict) -> ModelParams:
-    return ModelParams(kappa=point["kappa"], beta=point["beta"], alpha_hat=point["alpha_hat"], memory=point["memory"])
+def point_params(cfg: SweepConfig, point: int) -> ModelParams:
+    """The model parameters of a resolved config's point."""
+    pt = cfg.points[point]
+    return ModelParams(kappa=pt["kappa"], beta=pt["beta"], alpha_hat=pt["alpha_hat"], memory=pt["memory"])
+
+
+def run_numerics(cfg: SweepConfig):
+    """The integration settings of a resolved config's [run] section."""
+    from hom.engine import Numerics
+
+    run = cfg.section("run")
+    return Numerics(dt=run["dt"], history=run["history"], tiers=run["tiers"], tol=run["tol"], bessel=run["bessel"])
 
 
 def _rng(seed: int, index: int, stream: int) -> np.random.Generator:
@@ -112,13 +122,12 @@ def _marks(cfg: SweepConfig):
 def run_chunk(config_json: str, chunk: Chunk, threads: int | None = None) -> dict:
     """Simulate and classify one chunk; returns plain numpy arrays (picklable, for dask)."""
     from hom.config import resolve
-    from hom.engine import Numerics, run_batch
+    from hom.engine import run_batch
 
     cfg = resolve(json.loads(config_json)["raw"])
     run = cfg.section("run")
-    numerics = Numerics(dt=run["dt"], history=run["history"], tiers=run["tiers"], tol=run["tol"],
-                        bessel=run["bessel"])
-    params = _params(cfg.points[chunk.point])
+    numerics = run_numerics(cfg)
+    params = point_params(cfg, chunk.point)
     pos0, vel0, flips = chunk_launch(cfg, chunk)
     marks, window, traj = _marks(cfg)
     splitter = cfg.section("splitter")

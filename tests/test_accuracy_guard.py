@@ -59,14 +59,12 @@ def test_default_quadrature_within_1e6_in_bound_states():
     # late-time bound pairs of the paper preset (data/paper.nc): a large orbit at C, symmetric
     # promenaders at F, a circular chaser at D; run with the brute-force sum, then compared
     from hom.config import load_preset
-    from hom.params import ModelParams
-    from hom.sweep import Chunk, chunk_launch
+    from hom.sweep import Chunk, chunk_launch, point_params
 
     cfg = load_preset("paper")
     dt = cfg.section("run")["dt"]
     for point, tau, realisation in ((2, 13, 0), (5, 0, 0), (3, 8, 5)):
-        pt = cfg.points[point]
-        p = ModelParams(kappa=pt["kappa"], beta=pt["beta"], alpha_hat=pt["alpha_hat"], memory=pt["memory"])
+        p = point_params(cfg, point)
         pos, vel, _ = chunk_launch(cfg, Chunk(point, tau, realisation, realisation + 1))
         worst = 0.0
         ens = Ensemble(p, pos, vel, numerics=Numerics(dt=dt, tiers="brute", bessel="exact", history=21.0))
