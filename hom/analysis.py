@@ -261,8 +261,16 @@ PAPER_CLASSES = {
     "E": {"promenade_asymmetric", "orbit_large"},
     "F": {"promenade_symmetric", "chase_circular"},
 }
-#: Dip locations [lambda_F] the paper names (approximate, from its text).
-PAPER_DIPS = {"A": [0.5], "B": [0.0, 1.2], "C": [1.0, 2.2], "D": [1.3], "E": [], "F": []}
+#: Dip locations [lambda_F] the paper names in its text, with the half width of the window a
+#: found dip must fall in: A "a single dominant dip ... for 0 < tau <~ 1" (centre 0.5, +-0.5);
+#: B "at tau ~ 0 and tau ~ 1.2"; C "near tau ~ 1" and "near tau ~ 2.2"; D "a single dip near
+#: tau ~ 1.3"; E and F "each have two dips" at unstated positions (None: only their number counts).
+PAPER_DIPS = {"A": [0.5], "B": [0.0, 1.2], "C": [1.0, 2.2], "D": [1.3], "E": [None, None], "F": [None, None]}
+PAPER_DIP_WINDOW = {"A": 0.5}
+#: A found dip matches a stated paper dip within this distance [lambda_F] (the goal of issue 9).
+DIP_TOLERANCE = 0.3
+#: Dips counted by the score: depth at least the marker threshold (a class at 20 %).
+SCORE_DIP_DEPTH = MARKER_THRESHOLD
 
 
 def _jaccard(a: set, b: set) -> float:
@@ -273,15 +281,45 @@ def _family(classes) -> set:
     return {f for f, members in FAMILIES.items() if set(members) & set(classes)}
 
 
-def agreement_score(seen_classes, paper_point: str) -> dict:
-    """Agreement of the classes seen at a point (marker rule) with what the paper reports there.
+def dip_score(dip_taus, paper_point: str) -> float:
+    """Agreement of found dip positions with the paper's (Dice coefficient, in [0, 1]).
 
-    Defined before any calibration result was looked at: class score = Jaccard index of the two
-    class sets, family score = Jaccard index of their families (promenading, orbiting, chasing).
+    Each stated paper dip is matched to at most one found dip within DIP_TOLERANCE (A: within
+    its stated range 0 < tau <~ 1); a paper dip at an unstated position matches any found dip
+    left over. Score = 2 matched / (paper dips + found dips); 1 when both are empty.
+    """
+    paper = PAPER_DIPS[paper_point]
+    found = sorted(float(t) for t in dip_taus)
+    if not paper and not found:
+        return 1.0
+    left = list(found)
+    matched = 0
+    for target in [t for t in paper if t is not None]:
+        tol = PAPER_DIP_WINDOW.get(paper_point, DIP_TOLERANCE)
+        near = [t for t in left if abs(t - target) <= tol + 1e-9]
+        if near:
+            left.remove(min(near, key=lambda t: abs(t - target)))
+            matched += 1
+    free = sum(t is None for t in paper)
+    matched += min(free, len(left))
+    return 2.0 * matched / (len(paper) + len(found))
+
+
+def agreement_score(seen_classes, paper_point: str, dip_taus=None) -> dict:
+    """Agreement of a point's classes (marker rule) and dips with what the paper reports there.
+
+    Fixed before the calibration runs (issue 9): class score = Jaccard index of the class sets;
+    family score = the same on families (promenading, orbiting, chasing); dip score =
+    :func:`dip_score` of the dips at least SCORE_DIP_DEPTH deep; total = class + dip score
+    (0 ... 2). Without ``dip_taus`` only the class and family scores are given.
     """
     paper = PAPER_CLASSES[paper_point]
     seen = set(seen_classes)
-    return {"class_score": _jaccard(seen, paper), "family_score": _jaccard(_family(seen), _family(paper))}
+    out = {"class_score": _jaccard(seen, paper), "family_score": _jaccard(_family(seen), _family(paper))}
+    if dip_taus is not None:
+        out["dip_score"] = dip_score(dip_taus, paper_point)
+        out["total"] = out["class_score"] + out["dip_score"]
+    return out
 
 
 def calibration_table(ds: xr.Dataset) -> list[dict]:
@@ -291,54 +329,74 @@ def calibration_table(ds: xr.Dataset) -> list[dict]:
     """
     seen = classes_seen(ds)
     dips = {}
-    for row in dip_table(ds):
+    for row in dip_table(ds, min_depth=SCORE_DIP_DEPTH):
         dips.setdefault(row["point"], []).append(row)
     rows = []
     for k in range(ds.sizes["point"]):
         name = str(ds.point_name.values[k])
         letter = name.split()[0]
         s = seen[name]
-        score = agreement_score(s["classes"], letter) if letter in PAPER_CLASSES else {}
+        taus = [round(d["tau"], 2) for d in dips.get(name, []) if d["depth"] > 0]
+        score = agreement_score(s["classes"], letter, taus) if letter in PAPER_CLASSES else {}
         rows.append({
             "paper_point": letter, "name": name, "drag": float(ds.drag[k]), "a_A": float(ds.a_A[k]),
             "alpha_model": str(ds.alpha_model.values[k]), "beta": float(ds.beta[k]), "kappa": float(ds.kappa[k]),
             "classes_seen": sorted(s["classes"]), "paper_classes": sorted(PAPER_CLASSES.get(letter, ())),
-            "dip_taus": [round(d["tau"], 2) for d in dips.get(name, []) if d["depth"] > 0],
-            "paper_dip_taus": PAPER_DIPS.get(letter, []), **score,
+            "dip_taus": taus, "paper_dip_taus": PAPER_DIPS.get(letter, []), **score,
         })
     return rows
 
 
-def choose_constants(rows: list[dict]) -> dict:
-    """The decision rule, fixed before the calibration ran.
+#: The prior value of a_A (the convention hom shipped before the calibration): breaks exact ties.
+A_PRIOR = 2.0 ** 0.5
 
-    a_A and the alpha model are physical constants of the model, so one pair is chosen for all
-    points: the pair with the largest total, over points, of the best class score any C gives
-    there (family score breaks ties). C may differ between points (the paper does not say it is
-    shared): at each point the C with the best (class, family) score under the chosen pair, the
-    smaller C on a tie. A point whose best class score is 0 is reported as not reproduced.
+
+def _best_row(rows, letter, a_A):
+    cands = [r for r in rows if r["paper_point"] == letter and abs(r["a_A"] - a_A) < 1e-9]
+    if not cands:
+        return None
+    return sorted(cands, key=lambda r: (-r["total"], -r["class_score"], -r["family_score"], r["drag"]))[0]
+
+
+def choose_constants(rows: list[dict]) -> dict:
+    """The decision rule, fixed before the calibration ran (issue 9).
+
+    a_A is a constant of the model, so one value is chosen for all points: the a_A with the
+    largest sum over the six points of the best total score (class + dip) any C gives there;
+    ties go to the larger sum of class scores, then of family scores, then to the a_A nearest
+    A_PRIOR. C may differ between points: at each point the C with the best total under the
+    chosen a_A (then class score, family score, the smaller C). Reported beside it: each point's
+    own best a_A, so a reader sees whether one global value exists. A point whose best total is
+    below 1 is reported as not reproduced.
     """
-    pairs = sorted({(r["a_A"], r["alpha_model"]) for r in rows})
+    values = sorted({r["a_A"] for r in rows})
     letters = sorted({r["paper_point"] for r in rows})
 
-    def best(letter, pair):
-        cands = [r for r in rows if r["paper_point"] == letter and (r["a_A"], r["alpha_model"]) == pair]
-        if not cands:
-            return None
-        return sorted(cands, key=lambda r: (-r["class_score"], -r["family_score"], r["drag"]))[0]
+    def totals(a_A):
+        picks = [_best_row(rows, letter, a_A) for letter in letters]
+        picks = [p for p in picks if p is not None]
+        return (sum(p["total"] for p in picks), sum(p["class_score"] for p in picks),
+                sum(p["family_score"] for p in picks), len(picks))
 
-    def total(pair):
-        picks = [best(letter, pair) for letter in letters]
-        return (sum(p["class_score"] for p in picks if p), sum(p["family_score"] for p in picks if p),
-                sum(p is not None for p in picks))
-
-    totals = {pair: total(pair) for pair in pairs}
-    chosen = max(pairs, key=lambda pr: (totals[pr][2], totals[pr][0], totals[pr][1]))
+    table = {a: totals(a) for a in values}
+    chosen = max(values, key=lambda a: (table[a][3], table[a][0], table[a][1], table[a][2], -abs(a - A_PRIOR)))
     per_point = {}
     for letter in letters:
-        b = best(letter, chosen)
+        b = _best_row(rows, letter, chosen)
+        own = max((a for a in values if _best_row(rows, letter, a) is not None),
+                  key=lambda a: (_best_row(rows, letter, a)["total"], _best_row(rows, letter, a)["class_score"],
+                                 -abs(a - A_PRIOR)))
+        ob = _best_row(rows, letter, own)
         per_point[letter] = None if b is None else {
-            "drag": b["drag"], "class_score": b["class_score"], "family_score": b["family_score"],
-            "reproduced": b["class_score"] > 0, "classes_seen": b["classes_seen"], "beta": b["beta"]}
-    return {"a_A": chosen[0], "alpha_model": chosen[1], "totals": {f"{a:.4f} {m}": t for (a, m), t in totals.items()},
-            "points": per_point}
+            "drag": b["drag"], "total": b["total"], "class_score": b["class_score"], "dip_score": b["dip_score"],
+            "family_score": b["family_score"], "reproduced": b["total"] >= 1.0, "classes_seen": b["classes_seen"],
+            "dip_taus": b["dip_taus"], "beta": b["beta"],
+            "own_best_a_A": own, "own_best_drag": ob["drag"], "own_best_total": ob["total"]}
+    return {"a_A": chosen, "totals": {f"{a:.4f}": t for a, t in table.items()}, "points": per_point}
+
+
+def fine_grid(values: list[float], chosen: float) -> list[float]:
+    """The pre-registered second pass: the coarse pass's chosen a_A and its two grid neighbours."""
+    values = sorted(values)
+    k = min(range(len(values)), key=lambda i: abs(values[i] - chosen))
+    return values[max(0, k - 1): k + 2]

@@ -1,4 +1,4 @@
-"""Outcome classes from the late-time motion of a droplet pair (model.md section 5).
+"""Outcome classes from the late-time motion of a droplet pair (docs/model.md section 6).
 
 Works on a window of samples at the end of a run: positions and velocities
 [trajectory, droplet = 2, time, 2] in 1/k_F and 1/(k_F T_F M_e). Every feature is symmetric
@@ -13,11 +13,20 @@ Decision rules (thresholds are the named constants below, in model units, lambda
      small if mean d < ORBIT_SPLIT (1.3 lambda_F), else large.
    * COM translating: the angle between the pair axis r2 - r1 and the COM velocity sorts
      side-by-side pairs (|cos| < SIDE_BY_SIDE_COS: promenading) from one-behind-the-other pairs
-     (|cos| > IN_LINE_COS: chasing). Promenaders whose COM path stays on a straight line are
-     symmetric, otherwise asymmetric. Chasers whose COM heading turns by more than
-     CIRCULAR_TURN over the window are circular, otherwise straight.
-3. Anything else, or a window whose two halves disagree or whose mean separation drifts by more
-   than SETTLE_DRIFT, is unresolved: no label is forced.
+     (|cos| > IN_LINE_COS: chasing).
+   * Promenaders are symmetric when the pair stays mirror-symmetric about its line of travel:
+     the COM path is a straight line (RMS distance from its fitted line below
+     STRAIGHT_COM_FRACTION of the mean separation) and neither droplet leads (RMS of the axis
+     component along the net COM displacement below LEVEL_FRACTION of the mean separation).
+     Otherwise (the COM oscillates, or the droplets alternately lead) they are asymmetric.
+   * Chasers whose COM heading turns at a mean rate (least-squares slope of the heading
+     against time) above CIRCULAR_TURN_RATE are circular, otherwise straight. A rate, not a net
+     turn, so the verdict does not depend on the window's length.
+3. Anything else is unresolved: no label is forced. So is a bound pair whose window halves get
+   different labels, or whose separation still drifts: the mid-range (max + min) / 2 of d moves
+   between the halves by more than SETTLE_DRIFT of the mean separation. The mid-range of a
+   steady oscillation is the same in both halves (each half spans at least one period), where
+   its mean is not.
 """
 
 from __future__ import annotations
@@ -33,10 +42,16 @@ ORBIT_SPLIT = 1.3 * LAMBDA_F
 SIDE_BY_SIDE_COS = 0.5
 IN_LINE_COS = 0.8
 #: Promenaders are symmetric when the COM's RMS distance from its straight-line fit is below
-#: this fraction of the mean separation.
+#: this fraction of the mean separation ...
 STRAIGHT_COM_FRACTION = 0.02
-CIRCULAR_TURN = 0.5  # [rad] net turn of the COM heading over the window
-SETTLE_DRIFT = 0.05  # relative change of mean separation between the window's halves
+#: ... and the RMS lead of one droplet over the other along the line of travel is below this
+#: fraction of it (mirror symmetry makes both exactly zero; 0.1 is an axis within ~6 degrees of
+#: square to the motion).
+LEVEL_FRACTION = 0.1
+#: [rad / (T_F M_e)] mean turning rate of the COM heading above which chasers are circular:
+#: the earlier rule's 0.5 rad over the default 60-unit window, now as a rate.
+CIRCULAR_TURN_RATE = 0.5 / 60.0
+SETTLE_DRIFT = 0.05  # relative change of the separation's mid-range between the window's halves
 
 
 class Outcome(enum.IntEnum):
@@ -81,14 +96,28 @@ def _line_deviation(points: np.ndarray) -> np.ndarray:
     return np.sqrt(np.maximum(smallest, 0.0))
 
 
-def _heading_turn(vel: np.ndarray) -> np.ndarray:
-    """Net turning angle [rad] of the direction of velocities [n, time, 2]."""
+def _turn_rate(vel: np.ndarray) -> np.ndarray:
+    """Mean turning rate [rad per sample] of the direction of velocities [n, time, 2]: the
+    least-squares slope of the unwrapped heading, which an oscillation about a steady turn does
+    not bias the way a net turn between two instants is."""
     angle = np.unwrap(np.arctan2(vel[..., 1], vel[..., 0]), axis=1)
-    return np.abs(angle[:, -1] - angle[:, 0])
+    k = np.arange(angle.shape[1]) - 0.5 * (angle.shape[1] - 1)
+    return np.abs((angle - angle.mean(axis=1, keepdims=True)) @ k / np.dot(k, k))
 
 
-def _classify_window(pos: np.ndarray, vel: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Codes and mean separation for one window; pos, vel [n, 2, time, 2]."""
+def _lead(rel: np.ndarray, com: np.ndarray) -> np.ndarray:
+    """RMS component of the pair axis rel [n, time, 2] along the net COM displacement: how far
+    one droplet leads the other along the line of travel (its sign flips with the labels, its
+    RMS does not)."""
+    track = com[:, -1] - com[:, 0]
+    track = track / np.maximum(np.linalg.norm(track, axis=-1, keepdims=True), 1e-300)
+    along = np.einsum("nti,ni->nt", rel, track)
+    return np.sqrt(np.mean(along * along, axis=1))
+
+
+def _classify_window(pos: np.ndarray, vel: np.ndarray, sample_dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """Codes and separation mid-range for one window; pos, vel [n, 2, time, 2] sampled every
+    sample_dt [T_F M_e]."""
     rel = pos[:, 1] - pos[:, 0]
     d = np.linalg.norm(rel, axis=-1)
     d_mean = d.mean(axis=1)
@@ -100,7 +129,8 @@ def _classify_window(pos: np.ndarray, vel: np.ndarray) -> tuple[np.ndarray, np.n
     axis = rel / np.maximum(d[..., None], 1e-300)
     cos = np.abs(np.einsum("nti,nti->nt", heading, axis)).mean(axis=1)
     straight = _line_deviation(com) < STRAIGHT_COM_FRACTION * d_mean
-    turning = _heading_turn(com_vel) > CIRCULAR_TURN
+    level = _lead(rel, com) < LEVEL_FRACTION * d_mean
+    turning = _turn_rate(com_vel) > CIRCULAR_TURN_RATE * sample_dt
 
     codes = np.full(len(d), Outcome.UNRESOLVED, dtype=np.int8)
     growing = d[:, -1] > d[:, 0]
@@ -111,15 +141,16 @@ def _classify_window(pos: np.ndarray, vel: np.ndarray) -> tuple[np.ndarray, np.n
     codes[orbit & (d_mean >= ORBIT_SPLIT)] = Outcome.ORBIT_LARGE
     moving = bound & ~orbit
     side = moving & (cos < SIDE_BY_SIDE_COS)
-    codes[side & straight] = Outcome.PROMENADE_SYMMETRIC
-    codes[side & ~straight] = Outcome.PROMENADE_ASYMMETRIC
+    symmetric = straight & level
+    codes[side & symmetric] = Outcome.PROMENADE_SYMMETRIC
+    codes[side & ~symmetric] = Outcome.PROMENADE_ASYMMETRIC
     in_line = moving & (cos > IN_LINE_COS)
     codes[in_line & turning] = Outcome.CHASE_CIRCULAR
     codes[in_line & ~turning] = Outcome.CHASE_STRAIGHT
-    return codes, d_mean
+    return codes, 0.5 * (d.max(axis=1) + d.min(axis=1))
 
 
-def classify(pos, vel, *, status=None) -> dict[str, np.ndarray]:
+def classify(pos, vel, *, sample_dt: float, status=None) -> dict[str, np.ndarray]:
     """Classify pairs from late-time samples; see :func:`classify_batch` for the arrays.
 
     Trajectories are classified one at a time, so a result never depends on the batch it came
@@ -130,14 +161,16 @@ def classify(pos, vel, *, status=None) -> dict[str, np.ndarray]:
     if pos.ndim != 4 or pos.shape[1] != 2 or pos.shape[-1] != 2 or pos.shape[2] < 8:
         raise ValueError(f"classify needs [trajectory, 2, time>=8, 2] samples, got {pos.shape}")
     status = np.zeros(len(pos), dtype=int) if status is None else np.asarray(status)
-    rows = [classify_batch(pos[k:k + 1], vel[k:k + 1], status=status[k:k + 1]) for k in range(len(pos))]
+    rows = [classify_batch(pos[k:k + 1], vel[k:k + 1], sample_dt=sample_dt, status=status[k:k + 1])
+            for k in range(len(pos))]
     return {key: np.concatenate([r[key] for r in rows]) for key in rows[0]} if rows else {}
 
 
-def classify_batch(pos, vel, *, status=None) -> dict[str, np.ndarray]:
+def classify_batch(pos, vel, *, sample_dt: float, status=None) -> dict[str, np.ndarray]:
     """Classify pairs from late-time samples.
 
-    pos, vel: [trajectory, droplet = 2, time, 2], equally spaced samples covering the window.
+    pos, vel: [trajectory, droplet = 2, time, 2], samples every sample_dt [T_F M_e] covering the
+    window.
     status: optional [trajectory] integration status; non-zero (diverged) gives unresolved.
     Returns outcome (int8 codes of :class:`Outcome`), mean_separation, min_separation,
     max_separation [1/k_F] over the window, and settled (bool).
@@ -146,13 +179,15 @@ def classify_batch(pos, vel, *, status=None) -> dict[str, np.ndarray]:
     vel = np.asarray(vel, dtype=float)
     if pos.ndim != 4 or pos.shape[1] != 2 or pos.shape[-1] != 2 or pos.shape[2] < 8:
         raise ValueError(f"classify needs [trajectory, 2, time>=8, 2] samples, got {pos.shape}")
-    codes, d_mean = _classify_window(pos, vel)
+    if not (np.isfinite(sample_dt) and sample_dt > 0):
+        raise ValueError(f"sample_dt = {sample_dt!r} must be a positive time step")
+    codes, _ = _classify_window(pos, vel, sample_dt)
     half = pos.shape[2] // 2
-    first, d_first = _classify_window(pos[:, :, :half], vel[:, :, :half])
-    second, d_second = _classify_window(pos[:, :, half:], vel[:, :, half:])
+    first, mid_first = _classify_window(pos[:, :, :half], vel[:, :, :half], sample_dt)
+    second, mid_second = _classify_window(pos[:, :, half:], vel[:, :, half:], sample_dt)
     d = np.linalg.norm(pos[:, 1] - pos[:, 0], axis=-1)
     bound = np.isin(codes, [o.value for o in BOUND])
-    drift = np.abs(d_second - d_first) / np.maximum(d_mean, 1e-300)
+    drift = np.abs(mid_second - mid_first) / np.maximum(d.mean(axis=1), 1e-300)
     settled = np.where(bound, (first == second) & (first == codes) & (drift < SETTLE_DRIFT),
                        codes == Outcome.UNCORRELATED)
     codes = np.where(bound & ~settled, Outcome.UNRESOLVED, codes).astype(np.int8)

@@ -63,6 +63,8 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "bessel": Key(str, "table", "", "table, exact", "Bessel functions in the history sum",
                       choices=("table", "exact")),
         "device": Key(str, "cpu", "", "cpu, cuda:N", "Warp device"),
+        "early_stop": Key(bool, True, "", "true, false", "stop pairs that can no longer rebind "
+                          "(docs/model.md section 5.3; outcomes unchanged)"),
     },
     "launch": {
         "r1": Key(_NUM, 100.0, "1/k_F", "(0, 10000]", "start distance of droplet 1", 0.0, 1e4),

@@ -35,6 +35,18 @@ BESSEL_TABLE_RANGE = 512.0  # [1/k_F]; beyond it the exact functions are used
 DEFAULT_HISTORY = 20.0
 #: A trajectory faster than this many free speeds (or NaN) is marked diverged and frozen.
 SPEED_LIMIT_FACTOR = 20.0
+#: Early stop of decided pairs (docs/model.md section 5.3): a pair is checked every
+#: STOP_CHECK_EVERY [T_F M_e]; it stops stepping once it is at least STOP_MIN_DISTANCE [1/k_F]
+#: apart (twice the classifier's unbound separation) and receding so fast that the largest
+#: heading change its partner's wave can still force is below STOP_MAX_TURN [rad], an eighth of
+#: the half turn (pi/4 each) that two walkers leaving at right angles need to approach again.
+STOP_CHECK_EVERY = 5.0
+STOP_MIN_DISTANCE = 60.0
+STOP_MAX_TURN = math.pi / 8.0
+#: sup over x > 0 of sqrt(x) |J_1(x)| and sqrt(x) |J_0(x)| is below this (tests/test_engine.py)
+BESSEL_ENVELOPE = 0.83
+#: Internal status of a stopped (decided) trajectory; reported as ok with its ``decided_at``.
+STATUS_DECIDED = 2
 
 _INIT_LOCK = threading.Lock()
 _LOADED: set[str] = set()
@@ -269,19 +281,71 @@ def record_schedule(t_end: float, dt: float, record_every: float):
     return n_total, marks
 
 
-def _run_shard(params, positions, velocities, numerics, device, marks, split_flip, split_halfwidth):
+def partner_turn_bound(pos: np.ndarray, vel: np.ndarray, params: ModelParams) -> np.ndarray:
+    """Largest heading change [rad] the partner's wave can still force on a receding pair.
+
+    pos, vel [trajectory, 2, 2]. With d the separation and w = d' > 0 the recession speed, the
+    partner's wave at the droplet has the envelope A(d) = beta B / sqrt(d) / sqrt(1 + V^2)
+    (|J_1|, |J_0| <= B / sqrt(x); the history integral of a source receding at speed V divides
+    it by sqrt(1 + V^2); spatial damping only lowers it) and oscillates with period 2 pi in d.
+    An alternating integral with a decreasing envelope is at most twice its first lobe, so
+    over the whole future the sideways impulse is at most 2 A(d) / w and the heading turns by
+    at most 2 A(d) / (V w). Infinite for a pair that is not receding.
+    """
+    rel = pos[:, 1] - pos[:, 0]
+    d = np.linalg.norm(rel, axis=-1)
+    w = np.einsum("ni,ni->n", rel, vel[:, 1] - vel[:, 0]) / np.maximum(d, 1e-300)
+    speed = max(params.speed, 1e-12)
+    envelope = params.beta * BESSEL_ENVELOPE / np.sqrt(np.maximum(d, 1e-300)) / math.sqrt(1.0 + speed * speed)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(w > 0, 2.0 * envelope / (speed * w), np.inf)
+
+
+def decided(pos: np.ndarray, vel: np.ndarray, params: ModelParams) -> np.ndarray:
+    """Pairs [trajectory] that can no longer rebind: far apart and receding for good."""
+    if pos.shape[1] != 2:
+        return np.zeros(pos.shape[0], dtype=bool)
+    d = np.linalg.norm(pos[:, 1] - pos[:, 0], axis=-1)
+    return (d >= STOP_MIN_DISTANCE) & (partner_turn_bound(pos, vel, params) < STOP_MAX_TURN)
+
+
+def _run_shard(params, positions, velocities, numerics, device, marks, split_flip, split_halfwidth, early_stop):
     ens = Ensemble(params, positions, velocities, numerics=numerics, device=device,
                    split_flip=split_flip, split_halfwidth=split_halfwidth)
+    n_traj = positions.shape[0]
     n_rec = len(marks)
-    pos_rec = np.empty((positions.shape[0], positions.shape[1], n_rec, 2))
+    pos_rec = np.empty((n_traj, positions.shape[1], n_rec, 2))
     vel_rec = np.empty_like(pos_rec)
+    decided_step = np.full(n_traj, -1, dtype=np.int64)
+    checks = set()
+    if early_stop:
+        every = max(1, int(round(STOP_CHECK_EVERY / numerics.dt)))
+        checks = set(range(every, marks[-1], every))
+    record = {m: k for k, m in enumerate(marks)}
     done = 0
-    for k, mark in enumerate(marks):
-        ens.advance(mark - done)
-        done = mark
+    for step in sorted(checks | set(marks)):
+        if np.all(decided_step >= 0):
+            done = step  # every pair stopped: nothing left to integrate
+        else:
+            ens.advance(step - done)
+            done = step
         pos, vel, status = ens.state()
-        pos_rec[:, :, k], vel_rec[:, :, k] = pos, vel
-    return pos_rec, vel_rec, status
+        if step in checks:
+            new = (decided_step < 0) & (status == 0) & decided(pos, vel, params)
+            if np.any(new):
+                decided_step[new] = step
+                status[new] = STATUS_DECIDED
+                wp.copy(ens.status, wp.array(status, dtype=int, device=ens.device))
+        if step in record:
+            k = record[step]
+            stopped = decided_step >= 0
+            # a stopped pair goes on as two straight free walkers at their velocities then
+            ahead = ((step - decided_step) * numerics.dt)[:, None, None]
+            pos = np.where(stopped[:, None, None], pos + vel * ahead, pos)
+            pos_rec[:, :, k], vel_rec[:, :, k] = pos, vel
+    status = np.where(status == STATUS_DECIDED, 0, status)
+    decided_at = np.where(decided_step >= 0, decided_step * numerics.dt, np.nan)
+    return pos_rec, vel_rec, status, decided_at
 
 
 def default_threads() -> int:
@@ -300,12 +364,16 @@ def run_batch(
     threads: int | None = None,
     split_flip: np.ndarray | None = None,
     split_halfwidth: float = 0.0,
+    early_stop: bool = False,
+    return_decided: bool = False,
 ):
-    """Integrate a batch; return positions, velocities [trajectory, droplet, record, 2], status.
+    """Integrate a batch; return positions, velocities [trajectory, droplet, record, 2], status
+    (and, with ``return_decided``, decided_at [trajectory] in T_F M_e, NaN if never stopped).
 
-    On the CPU the batch is split into ``threads`` contiguous shards stepped concurrently (Warp
-    releases the GIL during a CPU launch). Shards share nothing, so the result is bit-identical
-    for any thread count.
+    With ``early_stop`` a pair that can no longer rebind (:func:`decided`) stops stepping; its
+    records after that continue it as two straight free walkers. On the CPU the batch is split
+    into ``threads`` contiguous shards stepped concurrently (Warp releases the GIL during a CPU
+    launch). Shards share nothing, so the result is bit-identical for any thread count.
     """
     init_warp(device)
     positions = np.asarray(positions, dtype=np.float64)
@@ -323,7 +391,7 @@ def run_batch(
     def shard(k):
         a, b = bounds[k], bounds[k + 1]
         return _run_shard(params, positions[a:b], np.asarray(velocities)[a:b], numerics, device,
-                          marks, flips[a:b], split_halfwidth)
+                          marks, flips[a:b], split_halfwidth, early_stop)
 
     if threads == 1:
         parts = [shard(0)]
@@ -333,6 +401,8 @@ def run_batch(
     pos = np.concatenate([p[0] for p in parts])
     vel = np.concatenate([p[1] for p in parts])
     status = np.concatenate([p[2] for p in parts])
+    if return_decided:
+        return pos, vel, status, np.concatenate([p[3] for p in parts])
     return pos, vel, status
 
 
@@ -377,15 +447,15 @@ def simulate(
 
 
 def trajectories_dataset(pos, vel, status, times, params: ModelParams, numerics: Numerics) -> xr.Dataset:
+    from hom.cf import LENGTH, SPEED, TIME, model_attrs
+
     dims = ("trajectory", "droplet", "time")
-    length = {"units": "1/k_F", "long_name": ""}
-    speed = {"units": "1/(k_F T_F M_e)", "long_name": ""}
     ds = xr.Dataset(
         {
-            "x": (dims, pos[..., 0], {**length, "long_name": "droplet x position"}),
-            "y": (dims, pos[..., 1], {**length, "long_name": "droplet y position"}),
-            "vx": (dims, vel[..., 0], {**speed, "long_name": "droplet x velocity"}),
-            "vy": (dims, vel[..., 1], {**speed, "long_name": "droplet y velocity"}),
+            "x": (dims, pos[..., 0], model_attrs("droplet x position", LENGTH)),
+            "y": (dims, pos[..., 1], model_attrs("droplet y position", LENGTH)),
+            "vx": (dims, vel[..., 0], model_attrs("droplet x velocity", SPEED)),
+            "vy": (dims, vel[..., 1], model_attrs("droplet y velocity", SPEED)),
             "status": ("trajectory", status.astype(np.int8), {
                 "units": "1", "long_name": "integration status",
                 "flag_values": np.array([0, 1], dtype=np.int8), "flag_meanings": "ok diverged"}),
@@ -393,7 +463,7 @@ def trajectories_dataset(pos, vel, status, times, params: ModelParams, numerics:
         coords={
             "trajectory": ("trajectory", np.arange(pos.shape[0]), {"units": "1", "long_name": "trajectory index"}),
             "droplet": ("droplet", np.arange(pos.shape[1]), {"units": "1", "long_name": "droplet index"}),
-            "time": ("time", np.asarray(times, dtype=float), {"units": "T_F M_e", "long_name": "time"}),
+            "time": ("time", np.asarray(times, dtype=float), model_attrs("time", TIME)),
         },
         attrs={
             **{k: float(v) for k, v in params.as_dict().items()},

@@ -26,6 +26,7 @@ import xarray as xr
 
 from hom import __version__
 from hom.classify import classify, flag_attrs
+from hom.cf import LENGTH, MODEL_UNITS, SPEED, TIME, WAVELENGTH, model_attrs
 from hom.config import LAMBDA_F, SweepConfig, load, load_preset, preset_names
 from hom.errors import ConfigError, HomError
 from hom.params import ModelParams
@@ -131,13 +132,16 @@ def run_chunk(config_json: str, chunk: Chunk, threads: int | None = None) -> dic
     pos0, vel0, flips = chunk_launch(cfg, chunk)
     marks, window, traj = _marks(cfg)
     splitter = cfg.section("splitter")
-    pos, vel, status = run_batch(params, pos0, vel0, t_end=run["t_end"], numerics=numerics, marks=marks,
-                                 device=run["device"], threads=threads, split_flip=flips,
-                                 split_halfwidth=splitter["halfwidth"] * LAMBDA_F if splitter["enabled"] else 0.0)
+    pos, vel, status, decided_at = run_batch(
+        params, pos0, vel0, t_end=run["t_end"], numerics=numerics, marks=marks, device=run["device"],
+        threads=threads, split_flip=flips, early_stop=run["early_stop"], return_decided=True,
+        split_halfwidth=splitter["halfwidth"] * LAMBDA_F if splitter["enabled"] else 0.0)
     index = {m: k for k, m in enumerate(marks)}
     w = [index[m] for m in window]
-    result = classify(pos[:, :, w], vel[:, :, w], status=status)
+    sample_dt = (window[1] - window[0]) * run["dt"]
+    result = classify(pos[:, :, w], vel[:, :, w], sample_dt=sample_dt, status=status)
     result["status"] = status.astype(np.int8)
+    result["decided_at"] = decided_at
     result["final_position"] = pos[:, :, -1]
     result["final_velocity"] = vel[:, :, -1]
     if traj:
@@ -217,8 +221,10 @@ POINT_COORDS = {
     "beta": ("1", "wave-force strength beta"),
     "alpha_hat": ("1", "spatial damping alpha_hat"),
     "memory": ("1", "memory M_e"),
-    "speed": ("k_F^-1 (T_F M_e)^-1", "free walking speed V"),
+    "speed": ("speed", "free walking speed V"),
 }
+
+
 
 
 def assemble(cfg: SweepConfig, parts: PartStore, chunks: list[Chunk], *, command: str = "") -> xr.Dataset:
@@ -229,6 +235,7 @@ def assemble(cfg: SweepConfig, parts: PartStore, chunks: list[Chunk], *, command
     arrays = {k: np.full(shape, np.nan) for k in ("mean_separation", "min_separation", "max_separation")}
     settled = np.zeros(shape, dtype=np.int8)
     status = np.zeros(shape, dtype=np.int8)
+    decided_at = np.full(shape, np.nan)
     final_pos = np.full(shape + (2, 2), np.nan)
     final_vel = np.full(shape + (2, 2), np.nan)
     marks, _, traj = _marks(cfg)
@@ -245,6 +252,8 @@ def assemble(cfg: SweepConfig, parts: PartStore, chunks: list[Chunk], *, command
             arrays[k][sl] = r[k]
         settled[sl] = r["settled"]
         status[sl] = r["status"]
+        if "decided_at" in r:
+            decided_at[sl] = r["decided_at"]
         final_pos[sl] = r["final_position"]
         final_vel[sl] = r["final_velocity"]
         if traj:
@@ -252,8 +261,6 @@ def assemble(cfg: SweepConfig, parts: PartStore, chunks: list[Chunk], *, command
             traj_vel[sl] = r["trajectory_velocity"]
     dims = ("point", "tau", "realisation")
     ddims = dims + ("droplet",)
-    length = "k_F^-1"
-    speed_u = "k_F^-1 (T_F M_e)^-1"
     data_vars = {
         "outcome": (dims, outcome, {"long_name": "late-time outcome class", "units": "1", **flag_attrs()}),
         "settled": (dims, settled, {"long_name": "outcome settled over the classifier window", "units": "1",
@@ -261,34 +268,38 @@ def assemble(cfg: SweepConfig, parts: PartStore, chunks: list[Chunk], *, command
                                     "flag_meanings": "unsettled settled"}),
         "status": (dims, status, {"long_name": "integration status", "units": "1",
                                   "flag_values": np.array([0, 1], dtype=np.int8), "flag_meanings": "ok diverged"}),
-        "mean_separation": (dims, arrays["mean_separation"], {"long_name": "mean droplet separation over the classifier window", "units": length}),
-        "min_separation": (dims, arrays["min_separation"], {"long_name": "least droplet separation over the classifier window", "units": length}),
-        "max_separation": (dims, arrays["max_separation"], {"long_name": "largest droplet separation over the classifier window", "units": length}),
-        "x_final": (ddims, final_pos[..., 0], {"long_name": "final x position", "units": length}),
-        "y_final": (ddims, final_pos[..., 1], {"long_name": "final y position", "units": length}),
-        "vx_final": (ddims, final_vel[..., 0], {"long_name": "final x velocity", "units": speed_u}),
-        "vy_final": (ddims, final_vel[..., 1], {"long_name": "final y velocity", "units": speed_u}),
+        "decided_at": (dims, decided_at, model_attrs(
+            "time at which the pair was stopped as unable to rebind (NaN: stepped to t_end); after it the "
+            "pair continues as two straight free walkers", TIME)),
+        "mean_separation": (dims, arrays["mean_separation"], model_attrs("mean droplet separation over the classifier window", LENGTH)),
+        "min_separation": (dims, arrays["min_separation"], model_attrs("least droplet separation over the classifier window", LENGTH)),
+        "max_separation": (dims, arrays["max_separation"], model_attrs("largest droplet separation over the classifier window", LENGTH)),
+        "x_final": (ddims, final_pos[..., 0], model_attrs("final x position", LENGTH)),
+        "y_final": (ddims, final_pos[..., 1], model_attrs("final y position", LENGTH)),
+        "vx_final": (ddims, final_vel[..., 0], model_attrs("final x velocity", SPEED)),
+        "vy_final": (ddims, final_vel[..., 1], model_attrs("final y velocity", SPEED)),
     }
     coords = {
         "point": ("point", np.arange(n_p), {"long_name": "parameter point index", "units": "1"}),
         "point_name": ("point", np.array([p["name"] for p in cfg.points], dtype=object),
-                       {"long_name": "parameter point label", "units": "1"}),
+                       {"long_name": "parameter point label"}),
         "alpha_model": ("point", np.array([p["alpha_model"] for p in cfg.points], dtype=object),
-                        {"long_name": "spatial damping model", "units": "1"}),
-        "tau": ("tau", cfg.taus, {"long_name": "path difference r1 - r2", "units": "lambda_F"}),
+                        {"long_name": "spatial damping model"}),
+        "tau": ("tau", cfg.taus, model_attrs("path difference r1 - r2", WAVELENGTH)),
         "realisation": ("realisation", np.arange(n_r), {"long_name": "global realisation index", "units": "1"}),
         "droplet": ("droplet", np.arange(2), {"long_name": "droplet index", "units": "1"}),
     }
     for k, (unit, name) in POINT_COORDS.items():
-        coords[k] = ("point", np.array([p[k] for p in cfg.points], dtype=float), {"long_name": name, "units": unit})
+        attrs = model_attrs(name, unit) if unit in MODEL_UNITS else {"long_name": name, "units": unit}
+        coords[k] = ("point", np.array([p[k] for p in cfg.points], dtype=float), attrs)
     if traj:
         tdims = ddims + ("time",)
-        coords["time"] = ("time", np.array(traj) * dt, {"long_name": "time", "units": "T_F M_e"})
+        coords["time"] = ("time", np.array(traj) * dt, model_attrs("time", TIME))
         data_vars.update({
-            "x": (tdims, traj_pos[..., 0], {"long_name": "droplet x position", "units": length}),
-            "y": (tdims, traj_pos[..., 1], {"long_name": "droplet y position", "units": length}),
-            "vx": (tdims, traj_vel[..., 0], {"long_name": "droplet x velocity", "units": speed_u}),
-            "vy": (tdims, traj_vel[..., 1], {"long_name": "droplet y velocity", "units": speed_u}),
+            "x": (tdims, traj_pos[..., 0], model_attrs("droplet x position", LENGTH)),
+            "y": (tdims, traj_pos[..., 1], model_attrs("droplet y position", LENGTH)),
+            "vx": (tdims, traj_vel[..., 0], model_attrs("droplet x velocity", SPEED)),
+            "vy": (tdims, traj_vel[..., 1], model_attrs("droplet y velocity", SPEED)),
         })
     import warp
 
@@ -361,18 +372,46 @@ def run_sweep(cfg: SweepConfig, out, *, workers: int | None = None, scheduler: s
         if scheduler or workers:
             _run_dask(config_json, todo, parts, bar, workers=workers, scheduler=scheduler, device=device)
         else:
-            from hom.engine import init_warp
-
-            init_warp(device)
-            for c in todo:
-                parts.save(c, run_chunk(config_json, c, threads))
-                bar.update(c.size)
+            _run_embedded(config_json, todo, parts, bar, threads=threads, device=device)
     finally:
         bar.close()
     ds = assemble(cfg, parts, chunks, command=command)
     write_netcdf(ds, out)
     parts.remove()
     return out
+
+
+def _run_embedded(config_json, todo, parts, bar, *, threads, device):
+    """Chunks on this machine. With at least as many chunks as threads, each thread steps whole
+    chunks of its own (no thread waits for a slower shard of a shared chunk); otherwise each
+    chunk is split over the threads. Either way every chunk's numbers are the same."""
+    from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
+
+    from hom.engine import default_threads, init_warp
+
+    init_warp(device)  # compile once, in the main thread, before any worker thread launches
+    threads = threads or (default_threads() if device == "cpu" else 1)
+    if threads == 1 or len(todo) < threads:
+        for c in todo:
+            parts.save(c, run_chunk(config_json, c, threads))
+            bar.update(c.size)
+        return
+    with ThreadPoolExecutor(max_workers=threads) as pool:
+        queue = iter(todo)
+        running = {}
+        for c in queue:
+            running[pool.submit(run_chunk, config_json, c, 1)] = c
+            if len(running) == threads:
+                break
+        while running:
+            finished, _ = wait(running, return_when=FIRST_COMPLETED)
+            for fut in finished:
+                c = running.pop(fut)
+                parts.save(c, fut.result())
+                bar.update(c.size)
+                nxt = next(queue, None)
+                if nxt is not None:
+                    running[pool.submit(run_chunk, config_json, nxt, 1)] = nxt
 
 
 def _run_dask(config_json, todo, parts, bar, *, workers, scheduler, device):

@@ -1,11 +1,17 @@
 import numpy as np
 import pytest
 
-from hom.classify import Outcome, classify
+from hom.classify import Outcome
+from hom.classify import classify as _classify
 
 LF = 2 * np.pi
 T = np.linspace(190.0, 250.0, 241)
 V = 1.0
+DT = T[1] - T[0]
+
+
+def classify(pos, vel, **kw):
+    return _classify(pos, vel, sample_dt=DT, **kw)
 
 
 def _pair(r1, r2):
@@ -104,3 +110,59 @@ def test_nan_samples_are_unresolved():
 def test_bad_shape():
     with pytest.raises(ValueError, match="classify needs"):
         classify(np.zeros((1, 3, 20, 2)), np.zeros((1, 3, 20, 2)))
+
+
+def chase_wide_circle(radius, d=2.16 * LF, t=T):
+    """A circular chaser on a wide circle: its COM turns ~0.94 rad over the 60-unit window, so
+    each half turns 0.47 rad (the earlier net-turn rule called the halves straight)."""
+    om = V / radius
+    phi = 2 * np.arcsin(d / (2 * radius))
+    r1 = radius * np.stack([np.cos(om * t), np.sin(om * t)], -1)
+    r2 = radius * np.stack([np.cos(om * t - phi), np.sin(om * t - phi)], -1)
+    pos = np.stack([r1, r2])[None]
+    return pos, np.gradient(pos, t, axis=2)
+
+
+def test_circular_chaser_on_a_wide_circle_is_settled_whatever_the_window():
+    radius = 60.0 * V / 0.94
+    for t in (T, np.linspace(220.0, 250.0, 121), np.linspace(130.0, 250.0, 481)):
+        pos, vel = chase_wide_circle(radius, t=t)
+        got = _classify(pos, vel, sample_dt=t[1] - t[0])
+        assert Outcome(got["outcome"][0]) is Outcome.CHASE_CIRCULAR
+        assert got["settled"][0]
+
+
+def test_straight_chaser_with_a_wobbling_heading_stays_straight():
+    wobble = 0.3 * np.sin(0.7 * T)  # heading oscillates by 0.3 rad, no net turn
+    pos, vel = _pair(_xy(V * T, 2.0 + wobble), _xy(V * T - 3 * LF, 2.0 + np.roll(wobble, 8)))
+    assert Outcome(classify(pos, vel)["outcome"][0]) is Outcome.CHASE_STRAIGHT
+
+
+def test_breathing_promenader_is_settled():
+    """Side by side, COM straight, separation breathing between 0.17 and 0.9 lambda_F with a
+    period that does not divide the half window: the halves' means differ by >5 %, their
+    mid-ranges do not."""
+    w = 2 * np.pi / 11.0
+    half_d = 0.5 * LF * (0.535 + 0.365 * np.sin(w * T))
+    pos, vel = _pair(_xy(V * T, half_d), _xy(V * T, -half_d))
+    d = 2 * half_d
+    halves = np.array_split(d, 2)
+    assert abs(halves[1].mean() - halves[0].mean()) / d.mean() > 0.05  # the earlier test's drift
+    got = classify(pos, vel)
+    assert Outcome(got["outcome"][0]) is Outcome.PROMENADE_SYMMETRIC
+    assert got["settled"][0]
+
+
+def test_alternately_leading_promenader_is_asymmetric():
+    """COM on a straight line, but the droplets take turns to lead along the track: not
+    mirror-symmetric, so asymmetric (the paper's 'asymmetric oscillations')."""
+    s = 0.25 * LF * np.sin(0.9 * T)
+    pos, vel = _pair(_xy(V * T + s, 0.3 * LF), _xy(V * T - s, -0.3 * LF))
+    got = classify(pos, vel)
+    assert Outcome(got["outcome"][0]) is Outcome.PROMENADE_ASYMMETRIC
+
+
+def test_classify_needs_a_positive_sample_step():
+    pos, vel = orbit(5.0)
+    with pytest.raises(ValueError, match="sample_dt"):
+        _classify(pos, vel, sample_dt=0.0)

@@ -44,13 +44,14 @@ def test_tiny_dataset_layout(tiny_run):
     assert ds.outcome.dims == ("point", "tau", "realisation")
     assert ds.x_final.dims == ("point", "tau", "realisation", "droplet")
     for name in list(ds.data_vars) + list(ds.coords):
-        assert "units" in ds[name].attrs and "long_name" in ds[name].attrs, name
+        assert "long_name" in ds[name].attrs, name
+        assert ds[name].dtype.kind in "OUS" or "units" in ds[name].attrs, name
     for key in ("Conventions", "title", "source", "history", "references", "hom_version", "warp_version",
                 "git_commit", "config_json"):
         assert key in ds.attrs, key
     for coord in ("d_hat", "gamma_ratio", "drag", "kappa", "beta", "alpha_hat", "memory", "speed"):
         assert coord in ds.coords
-    assert ds.tau.attrs["units"] == "lambda_F"
+    assert ds.tau.attrs["units"] == "1" and ds.tau.attrs["model_unit"] == "lambda_F"
     assert ds.outcome.attrs["flag_meanings"].split()[0] == "uncorrelated"
     cfg = json.loads(ds.attrs["config_json"])
     assert cfg["run"]["realisations"] == 2
@@ -292,3 +293,15 @@ def test_engine_bound_states_of_the_paper_presets(point, tau, realisation, expec
         assert min(abs(d - p) for p in paper_distances) < 0.2, d
     else:
         assert 0.3 < d < 1.5  # side by side, within a wavelength or so
+
+
+def test_every_units_attribute_parses_as_udunits(tiny_run):
+    """cf-xarray's UDUNITS registry (pint) reads every units attribute of a fresh dataset."""
+    from cf_xarray.units import units as udunits
+
+    ds = open_sweep(tiny_run)
+    for name in list(ds.data_vars) + list(ds.coords):
+        if "units" in ds[name].attrs:
+            udunits.parse_units(ds[name].attrs["units"])  # raises on a non-UDUNITS string
+    with pytest.raises(Exception):
+        udunits.parse_units("1/k_F")  # the check can fail: the old model-unit strings do not parse

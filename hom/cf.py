@@ -1,0 +1,17 @@
+"""CF-readable attributes for quantities in the model's units."""
+
+#: Model units (docs/model.md section 1). UDUNITS has no k_F or T_F, so a model quantity has
+#: units "1" and names its scale in ``long_name`` and in the attribute ``model_unit``.
+LENGTH, TIME, SPEED, WAVELENGTH = "length", "time", "speed", "wavelength"
+MODEL_UNITS = {
+    LENGTH: "1/k_F",
+    TIME: "T_F M_e",
+    SPEED: "1/(k_F T_F M_e)",
+    WAVELENGTH: "lambda_F",
+}
+
+
+def model_attrs(long_name: str, kind: str) -> dict:
+    """CF attributes of a quantity in model units: units "1", the scale in long_name."""
+    scale = MODEL_UNITS[kind]
+    return {"long_name": f"{long_name} [{scale}]", "units": "1", "model_unit": scale}
