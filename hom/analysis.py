@@ -252,7 +252,7 @@ def wavefield_at(ds: xr.Dataset, point: int, tau: int, realisation: int, *, time
     return x, y, ens.wavefield(x, y), p[0]
 
 
-#: What the paper reports at its points A-F (model.md section 6), as classes of this classifier.
+#: What the paper reports at its points A-F (docs/model.md section 7), as classes of this classifier.
 PAPER_CLASSES = {
     "A": {"promenade_asymmetric"},
     "B": {"promenade_asymmetric", "promenade_symmetric"},
@@ -400,3 +400,68 @@ def fine_grid(values: list[float], chosen: float) -> list[float]:
     values = sorted(values)
     k = min(range(len(values)), key=lambda i: abs(values[i] - chosen))
     return values[max(0, k - 1): k + 2]
+
+
+def _point_header(ds: xr.Dataset, k: int) -> str:
+    bits = []
+    for name, label, fmt in (("d_hat", "d_hat", ".3g"), ("gamma_ratio", "Gamma", ".3g"), ("drag", "C", ".3g"),
+                             ("a_A", "a_A", ".4g"), ("kappa", "kappa", ".3f"), ("beta", "beta", ".3f"),
+                             ("speed", "V", ".3f")):
+        if name in ds.coords and np.isfinite(float(ds[name].values[k])):
+            bits.append(f"{label} {float(ds[name].values[k]):{fmt}}")
+    n = ds.sizes["realisation"]
+    return f"point {ds.point_name.values[k]}  ({', '.join(bits)}; {n} realisations per tau)"
+
+
+def summary_text(ds: xr.Dataset) -> str:
+    """Per point: a row per tau [lambda_F] with the percentage of each class that occurs there,
+    then the dips (tau, depth, width, visibility, classes). What a sweep prints at its end."""
+    prob = probabilities(ds)
+    dips = dip_table(ds)
+    lines = [str(ds.attrs.get("title", "hom sweep"))]
+    extra_dims = [d for d in prob.probability.dims if d not in ("point", "tau", "outcome_class")]
+    for k in range(ds.sizes["point"]):
+        pk = prob.probability.isel(point=k)
+        if extra_dims:  # e.g. an angle axis: one block per value
+            pk = pk.stack(_extra=extra_dims).isel(_extra=0)
+        present = [c for c in CLASSES if float(pk.sel(outcome_class=c).max()) > 0]
+        widths = [max(6, len(c)) for c in present]
+        lines += ["", _point_header(ds, k),
+                  "  tau/lambda_F " + " ".join(f"{c:>{w}}" for c, w in zip(present, widths)) + "   (% of runs)"]
+        for t in range(ds.sizes["tau"]):
+            row = [100.0 * float(pk.isel(tau=t).sel(outcome_class=c)) for c in present]
+            lines.append(f"  {float(ds.tau.values[t]):12.2f} " + " ".join(f"{v:{w}.1f}" for v, w in zip(row, widths)))
+        name = str(ds.point_name.values[k])
+        found = [d for d in dips if d["point"] == name and d["depth"] > 0]
+        if not found:
+            lines.append("  dips: none")
+        for d in found:
+            width_txt = "open" if d["open"] else f"{d['width']:.2f}"
+            lines.append(f"  dip at tau {d['tau']:.2f}: depth {d['depth']:.2f}, width {width_txt}, "
+                         f"visibility {d['visibility']:.2f}, filled by {', '.join(d['classes']) or '-'}")
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    """``python -m hom.analysis FILE.nc``: print a dataset's class table and dips."""
+    import argparse
+    import sys
+
+    ap = argparse.ArgumentParser(prog="python -m hom.analysis",
+                                 description="Print the class probabilities and dips of a hom sweep dataset.")
+    ap.add_argument("dataset", help="a netCDF file written by python -m hom.sweep")
+    args = ap.parse_args(argv)
+    try:
+        ds = open_sweep(args.dataset)
+    except DatasetError as exc:
+        sys.stderr.write(f"hom.analysis: error: {exc}\n")
+        return 2
+    try:
+        print(summary_text(ds))
+    except BrokenPipeError:  # e.g. piped into head
+        sys.stderr.close()
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

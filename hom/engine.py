@@ -5,9 +5,12 @@ Units: lengths in 1/k_F, time in T_F * M_e, velocities in 1/(k_F T_F M_e).
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import math
 import os
+import sys
+import tempfile
 import threading
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass
@@ -31,7 +34,7 @@ DEFAULT_TOL = 2e-7
 DEFAULT_BESSEL = "table"
 BESSEL_TABLE_SPACING = 1.0 / 32.0
 BESSEL_TABLE_RANGE = 512.0  # [1/k_F]; beyond it the exact functions are used
-#: History window [T_F M_e]; exp(-20) ~ 2e-9 of the force is cut (model.md section 4).
+#: History window [T_F M_e]; exp(-20) ~ 2e-9 of the force is cut (docs/model.md section 5).
 DEFAULT_HISTORY = 20.0
 #: A trajectory faster than this many free speeds (or NaN) is marked diverged and frozen.
 SPEED_LIMIT_FACTOR = 20.0
@@ -50,6 +53,43 @@ STATUS_DECIDED = 2
 
 _INIT_LOCK = threading.Lock()
 _LOADED: set[str] = set()
+#: What Warp's native library prints on a machine without an NVIDIA driver (not an error there).
+CUDA_DRIVER_WARNING = "Could not find or load the NVIDIA CUDA driver"
+#: Set by :func:`init_warp` when that message was seen: the run is CPU-only.
+CUDA_DRIVER_MISSING = False
+
+
+@contextlib.contextmanager
+def _native_stderr_filtered(drop: str):
+    """Capture what native code writes to file descriptor 2, pass every line on except those
+    containing ``drop``; yields a list that receives the dropped lines."""
+    dropped: list[str] = []
+    sys.stderr.flush()
+    saved = os.dup(2)
+    with tempfile.TemporaryFile(mode="w+b") as tmp:
+        os.dup2(tmp.fileno(), 2)
+        try:
+            yield dropped
+        finally:
+            sys.stderr.flush()
+            os.dup2(saved, 2)
+            os.close(saved)
+            tmp.seek(0)
+            for line in tmp.read().decode(errors="replace").splitlines(keepends=True):
+                if drop in line:
+                    dropped.append(line)
+                else:
+                    sys.stderr.write(line)
+            sys.stderr.flush()
+
+
+def device_summary(device: str, threads: int | None = None) -> str:
+    """One plain line on where a run executes, e.g. for the top of a sweep's output."""
+    if device == "cpu":
+        n = threads or default_threads()
+        why = " (no NVIDIA CUDA driver on this machine)" if CUDA_DRIVER_MISSING else ""
+        return f"running on the CPU with {n} thread{'s' if n != 1 else ''}{why}"
+    return f"running on {device}"
 
 
 def init_warp(device: str = "cpu") -> None:
@@ -63,7 +103,10 @@ def init_warp(device: str = "cpu") -> None:
         cache = os.environ.get("HOM_KERNEL_CACHE")
         if cache:  # CI gives a versioned path; it must be set before the first wp.init()
             wp.config.kernel_cache_dir = cache
-        wp.init()
+        with _native_stderr_filtered(CUDA_DRIVER_WARNING) as seen:
+            wp.init()
+        global CUDA_DRIVER_MISSING
+        CUDA_DRIVER_MISSING = CUDA_DRIVER_MISSING or bool(seen)
         from kernels import walker
 
         try:

@@ -1,4 +1,4 @@
-"""The paper's HOM launch geometry (model.md section 4).
+"""The paper's HOM launch geometry (docs/model.md section 5).
 
 Droplet 1 starts at distance r1 from the origin, droplet 2 at r2 = r1 - tau, both below the
 x-axis on lines at +-angle/2 to the y-axis, walking at the free speed V straight at the origin.

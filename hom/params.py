@@ -1,7 +1,7 @@
 """Model parameters (kappa, beta, alpha_hat, M_e) and their derivation from bath properties.
 
-Units: lengths in 1/k_F (so lambda_F = 2 pi), time in T_F * M_e (model.md section 1).
-The bath-to-model formulas are model.md section 2; every constant is a named default of
+Units: lengths in 1/k_F (so lambda_F = 2 pi), time in T_F * M_e (docs/model.md section 1).
+The bath-to-model formulas are docs/model.md section 3; every constant is a named default of
 :class:`Bath`, and the two uncertain choices (the A prefactor ``a_A`` and the spatial-damping
 model ``alpha_model``) are explicit settings recorded with every result.
 """
@@ -21,7 +21,7 @@ G = 9.81  # gravitational acceleration [m/s^2]
 
 
 class AlphaModel(str, enum.Enum):
-    """How the spatial damping rate alpha is set (model.md section 2, uncertain)."""
+    """How the spatial damping rate alpha is set (docs/model.md section 3, uncertain)."""
 
     GROWTH_RATE = "growth_rate"  # curvature of the Faraday growth rate near k_F
     VISCOUS = "viscous"  # alpha = 1 / (4 nu_eff): alpha_hat = (1 - Gamma) / 2
@@ -53,7 +53,7 @@ def free_speed(beta: float, alpha_hat: float = 0.0, memory: float = math.inf) ->
     """Speed V [1/(k_F T_F M_e)] of a straight steady walker, 0.0 if it does not walk.
 
     alpha_hat = 0: closed form V = sqrt((2 beta - 1 - sqrt(1 + 4 beta)) / 2) (walks for beta > 2).
-    alpha_hat > 0: positive root of V = beta * I(V), model.md section 3, by quadrature.
+    alpha_hat > 0: positive root of V = beta * I(V), docs/model.md section 4, by quadrature.
     """
     if alpha_hat == 0.0:
         if beta <= 2.0:
@@ -94,7 +94,7 @@ def walking_threshold(alpha_hat: float = 0.0, memory: float = math.inf) -> float
 
 @dataclass(frozen=True)
 class ModelParams:
-    """The four dimensionless numbers that drive a run (model.md section 1).
+    """The four dimensionless numbers that drive a run (docs/model.md section 1).
 
     kappa: droplet mass / drag [T_F M_e], > 0.
     beta: wave-force strength, > 0 (a walker needs beta above :func:`walking_threshold`).
@@ -155,7 +155,7 @@ def _cached_speed(beta: float, alpha_hat: float, memory: float) -> float:
 
 @dataclass(frozen=True)
 class Bath:
-    """Bath, fluid and forcing constants (SI units) from the paper (model.md section 2)."""
+    """Bath, fluid and forcing constants (SI units) from the paper (docs/model.md section 3)."""
 
     frequency: float = 80.0  # forcing frequency f [Hz]; T_F = 2 / f
     density: float = 949.0  # fluid density rho [kg/m^3]
@@ -220,7 +220,7 @@ def from_bath(
     alpha_model: AlphaModel | str = AlphaModel.GROWTH_RATE,
     bath: Bath | None = None,
 ) -> BathPoint:
-    """Model parameters for a droplet on the bath (model.md section 2).
+    """Model parameters for a droplet on the bath (docs/model.md section 3).
 
     Give the droplet either as ``diameter_mm`` [mm] or as ``d_hat`` = d / lambda_F.
     gamma_ratio: Gamma = gamma / gamma_F in (0, 1). drag: C, typically 0.17 to 0.33.

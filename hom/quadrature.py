@@ -1,4 +1,4 @@
-"""Quadrature of the history integral over past lags z = l * dt (model.md section 4).
+"""Quadrature of the history integral over past lags z = l * dt (docs/model.md section 5).
 
 The integrand of the history force is smooth in z and decays like exp(-z), so an end-corrected
 (Gregory) trapezoid rule is accurate to O(h^6) on a uniform grid: the corrections remove the

@@ -151,6 +151,60 @@ def run_chunk(config_json: str, chunk: Chunk, threads: int | None = None) -> dic
     return result
 
 
+#: Arrays every stored part holds, one row per realisation of its chunk.
+PART_KEYS = ("outcome", "mean_separation", "min_separation", "max_separation", "settled", "status",
+             "final_position", "final_velocity")
+
+
+class OutputLock:
+    """``OUT.lock`` beside the output, holding the writer's pid, so that two sweeps never write
+    the same output. A lock left by a process that no longer runs is taken over."""
+
+    def __init__(self, out: Path):
+        self.path = Path(str(out) + ".lock")
+        self.held = False
+
+    def acquire(self) -> None:
+        for _ in range(2):
+            try:
+                fd = os.open(self.path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+            except FileExistsError:
+                pid = self._holder()
+                if pid is not None and _alive(pid):
+                    raise ConfigError(f"--out {self.path.name[:-5]}: another hom.sweep (pid {pid}) is writing it; "
+                                      f"wait for it to finish or stop it (lock {self.path})")
+                self.path.unlink(missing_ok=True)  # stale: its process is gone
+                continue
+            with os.fdopen(fd, "w") as fh:
+                fh.write(f"{os.getpid()}\n")
+            self.held = True
+            return
+        raise ConfigError(f"cannot take the lock {self.path}")
+
+    def _holder(self) -> int | None:
+        try:
+            return int(self.path.read_text().split()[0])
+        except (OSError, ValueError, IndexError):
+            return None
+
+    def release(self) -> None:
+        if self.held:
+            self.path.unlink(missing_ok=True)
+            self.held = False
+
+
+def _alive(pid: int) -> bool:
+    if pid == os.getpid():
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
 class PartStore:
     """Finished chunks of one sweep, kept beside the output as ``OUT.parts/KEY.npz``."""
 
@@ -179,7 +233,20 @@ class PartStore:
         return self.dir / f"{chunk.key}.npz"
 
     def has(self, chunk: Chunk) -> bool:
-        return self.path(chunk).exists()
+        """Whether a sound part of ``chunk`` is stored. A part that cannot be read back whole
+        (truncated, corrupt, wrong size) is removed, with one line on stderr, to be recomputed."""
+        path = self.path(chunk)
+        if not path.exists():
+            return False
+        try:
+            data = self.load(chunk)
+            sound = all(np.shape(data[k])[:1] == (chunk.size,) for k in PART_KEYS)
+        except Exception:  # zipfile.BadZipFile, EOFError, ValueError, KeyError, OSError ...
+            sound = False
+        if not sound:
+            sys.stderr.write(f"hom.sweep: part {path.name} is damaged; recomputing it\n")
+            path.unlink(missing_ok=True)
+        return sound
 
     def save(self, chunk: Chunk, result: dict) -> None:
         fd, tmp = tempfile.mkstemp(dir=self.dir, suffix=".tmp")
@@ -354,20 +421,36 @@ def run_sweep(cfg: SweepConfig, out, *, workers: int | None = None, scheduler: s
               resume: bool = False, progress: bool = True, threads: int | None = None,
               command: str = "") -> Path:
     """Run (or finish) a sweep and write its netCDF; returns the output path."""
-    from tqdm.auto import tqdm
-
     out = Path(out)
     if not out.parent.exists():
         raise ConfigError(f"--out: folder {str(out.parent)!r} does not exist")
+    lock = OutputLock(out)
+    lock.acquire()
+    try:
+        return _run_locked(cfg, out, workers=workers, scheduler=scheduler, resume=resume, progress=progress,
+                           threads=threads, command=command)
+    finally:
+        lock.release()
+
+
+def _run_locked(cfg, out, *, workers, scheduler, resume, progress, threads, command) -> Path:
+    from tqdm.auto import tqdm
+
     parts = PartStore(out, cfg)
     parts.open(resume=resume)
     chunks = plan_chunks(cfg)
     todo = [c for c in chunks if not parts.has(c)]
     total = sum(c.size for c in chunks)
+    device = cfg.section("run")["device"]
+    if not (scheduler or workers):
+        from hom.engine import device_summary, init_warp
+
+        init_warp(device)  # before the bar: Warp's start-up messages never land inside it
+        if progress:
+            sys.stderr.write(f"hom.sweep: {device_summary(device, threads)}\n")
     bar = tqdm(total=total, initial=total - sum(c.size for c in todo), unit="traj", disable=not progress,
                desc=out.name, smoothing=0.1, dynamic_ncols=True, file=sys.stderr)
     config_json = cfg.to_json()
-    device = cfg.section("run")["device"]
     try:
         if scheduler or workers:
             _run_dask(config_json, todo, parts, bar, workers=workers, scheduler=scheduler, device=device)
@@ -518,8 +601,11 @@ def main(argv=None) -> int:
         sys.stderr.write("hom.sweep: interrupted; finished chunks are kept, rerun with --resume to finish\n")
         return 130
     if not args.quiet:
-        print(f"wrote {out}  (open with: python -c \"import hom.analysis as a; "
-              f"print(a.probabilities(a.open_sweep('{out}')))\")")
+        from hom.analysis import open_sweep, summary_text
+
+        print(summary_text(open_sweep(out)))
+        print(f"\nwrote {out}  (the same table: python -m hom.analysis {out}; in Python: "
+              f"hom.analysis.probabilities(hom.analysis.open_sweep('{out}')))")
     return 0
 
 

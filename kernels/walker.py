@@ -1,4 +1,4 @@
-"""Warp device code for the stroboscopic walker model (model.md section 1). Kernels only.
+"""Warp device code for the stroboscopic walker model (docs/model.md section 1). Kernels only.
 
 Conventions: float64 throughout; lengths in 1/k_F, time in T_F * M_e.
 One thread owns one trajectory and steps all of its droplets, so a launch advances a whole batch
@@ -267,6 +267,6 @@ def evaluate_height(
     q: HistoryQuadrature,
     out: wp.array(dtype=wp.float64),
 ):
-    """Wave height h(r) of trajectory b at each of ``points`` now (model.md section 1)."""
+    """Wave height h(r) of trajectory b at each of ``points`` now (docs/model.md section 1)."""
     k = wp.tid()
     out[k] = history_force(b, -1, points[k], pos, hist, step, q, 1)[0]

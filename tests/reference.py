@@ -1,6 +1,6 @@
 """A plain-numpy reference implementation of the two-droplet model, independent of hom.
 
-Same model (model.md section 1), same discretisation as hom's brute-force path: Heun steps of
+Same model (docs/model.md section 1), same discretisation as hom's brute-force path: Heun steps of
 dt, the history integral as a trapezoid sum over every stored step with end corrections, cut at
 the window. The end corrections are derived here from scratch (exactness on polynomials), and
 the Bessel functions come from scipy, so agreement checks hom's kernels, weights and stepping.

@@ -84,7 +84,7 @@ def test_beta_rises_and_kappa_falls_with_gamma():
 
 
 def test_point_c_by_hand():
-    # model.md section 2 evaluated by hand (SI) for d_hat = 0.13, Gamma = 0.88, C = 0.17, a_A = sqrt 2
+    # docs/model.md section 3 evaluated by hand (SI) for d_hat = 0.13, Gamma = 0.88, C = 0.17, a_A = sqrt 2
     lam, rho, sig, f, td = 4.75e-3, 949.0, 20.6e-3, 80.0, 1 / 54.9
     g, mu, rho_a = 9.81, 1.84e-5, 1.2
     k = 2 * math.pi / lam

@@ -256,7 +256,7 @@ def test_paper_presets_have_beta_at_least_3():
 
 
 def test_classifier_on_bound_states_found_by_the_engine():
-    # point C (model.md evidence; data/convergence): small orbits near tau = 0.8 lambda_F,
+    # point C (data/convergence): small orbits near tau = 0.8 lambda_F,
     # large orbits near tau = 2.07 lambda_F
     from hom.classify import Outcome
 
@@ -305,3 +305,66 @@ def test_every_units_attribute_parses_as_udunits(tiny_run):
             udunits.parse_units(ds[name].attrs["units"])  # raises on a non-UDUNITS string
     with pytest.raises(Exception):
         udunits.parse_units("1/k_F")  # the check can fail: the old model-unit strings do not parse
+
+
+def test_truncated_part_is_recomputed_on_resume(tiny_run, tmp_path, monkeypatch, capsys):
+    out = tmp_path / "heal.nc"
+    real = sweep.run_chunk
+    calls = {"n": 0}
+
+    def flaky(*args, **kwargs):
+        calls["n"] += 1
+        if calls["n"] == 4:
+            raise KeyboardInterrupt
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(sweep, "run_chunk", flaky)
+    with pytest.raises(KeyboardInterrupt):
+        sweep.run_sweep(load_preset("tiny"), out, progress=False, threads=1)
+    parts = sorted(Path(str(out) + ".parts").glob("*.npz"))
+    assert len(parts) == 3
+    data = parts[1].read_bytes()
+    parts[1].write_bytes(data[: len(data) // 2])  # a part cut short, as by a full disk
+    monkeypatch.setattr(sweep, "run_chunk", real)
+    sweep.run_sweep(load_preset("tiny"), out, resume=True, progress=False)
+    err = capsys.readouterr().err
+    assert f"part {parts[1].name} is damaged; recomputing it" in err
+    _same_data(open_sweep(tiny_run), open_sweep(out))
+
+
+def test_second_writer_is_refused_and_a_stale_lock_taken_over(tmp_path):
+    out = tmp_path / "locked.nc"
+    lock = sweep.OutputLock(out)
+    lock.acquire()
+    try:
+        res = _cli("--preset", "tiny", "--out", str(out), "--resume", "--quiet")
+        assert res.returncode == 2
+        assert res.stderr.strip().count("\n") == 0
+        assert f"another hom.sweep (pid {os.getpid()}) is writing it" in res.stderr
+    finally:
+        lock.release()
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True)
+    Path(str(out) + ".lock").write_text(dead.stdout)  # left by a process that has exited
+    res = _cli("--preset", "tiny", "--out", str(out), "--quiet")
+    assert res.returncode == 0, res.stderr
+    assert out.exists() and not Path(str(out) + ".lock").exists()
+
+
+def test_cpu_run_prints_no_cuda_warning_and_shows_its_result(tmp_path):
+    res = _cli("--preset", "tiny", "--out", str(tmp_path / "t.nc"))
+    assert res.returncode == 0, res.stderr
+    assert "CUDA warning" not in res.stderr and "CUDA warning" not in res.stdout
+    assert "running on the CPU" in res.stderr
+    assert "point C" in res.stdout and "tau/lambda_F" in res.stdout and "dip" in res.stdout
+
+
+def test_analysis_cli_prints_the_table_and_rejects_a_foreign_file(tiny_run, tmp_path):
+    res = subprocess.run([sys.executable, "-m", "hom.analysis", str(tiny_run)], capture_output=True, text=True,
+                         cwd=ROOT, timeout=120)
+    assert res.returncode == 0, res.stderr
+    assert "tau/lambda_F" in res.stdout and "point C" in res.stdout
+    bad = tmp_path / "bad.nc"
+    bad.write_text("not netcdf")
+    res = subprocess.run([sys.executable, "-m", "hom.analysis", str(bad)], capture_output=True, text=True,
+                         cwd=ROOT, timeout=120)
+    assert res.returncode == 2 and "Traceback" not in res.stderr and res.stderr.count("\n") == 1
