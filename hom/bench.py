@@ -110,21 +110,34 @@ def time_reference(ref_mod, p, pos, vel, numerics: Numerics, *, steps: int, repe
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m hom.bench", description=__doc__.splitlines()[0])
-    ap.add_argument("--trajectories", type=int, default=64)
-    ap.add_argument("--steps", type=int, default=320, help="engine steps per repeat")
-    ap.add_argument("--reference-steps", type=int, default=6)
-    ap.add_argument("--repeats", type=int, default=3)
-    ap.add_argument("--device", default="cpu")
-    ap.add_argument("--threads", type=int, default=None)
-    ap.add_argument("--dt", type=float, default=Numerics().dt)
-    ap.add_argument("--history", type=float, default=Numerics().history)
-    ap.add_argument("--no-reference", action="store_true")
+    ap = argparse.ArgumentParser(prog="python -m hom.bench", description=(
+        "Time the engine (brute-force and tiered history sums) and the plain-numpy reference at point C; "
+        "report medians of repeats: trajectories/s, history terms/s, ns per term, kernel share."))
+    ap.add_argument("--trajectories", type=int, default=64, metavar="N",
+                    help="trajectories per timed batch, launched near the crossing at point C (default 64)")
+    ap.add_argument("--steps", type=int, default=320, metavar="N", help="engine steps per repeat (default 320)")
+    ap.add_argument("--reference-steps", type=int, default=6, metavar="N",
+                    help="steps of the numpy reference per repeat; it is slow (default 6)")
+    ap.add_argument("--repeats", type=int, default=3, metavar="N",
+                    help="timed repeats after one warm-up; the median is reported (default 3)")
+    ap.add_argument("--device", default="cpu", help="Warp device: cpu or cuda:N (default cpu)")
+    ap.add_argument("--threads", type=int, default=None, metavar="N",
+                    help="CPU threads, each stepping its own shard of the batch (default: every core)")
+    ap.add_argument("--dt", type=float, default=Numerics().dt, help=f"time step [T_F M_e] (default {Numerics().dt:g})")
+    ap.add_argument("--history", type=float, default=Numerics().history,
+                    help=f"memory window of the history sum [T_F M_e] (default {Numerics().history:g})")
+    ap.add_argument("--tol", type=float, default=Numerics().tol,
+                    help=f"tolerance of the tiered quadrature (default {Numerics().tol:g})")
+    ap.add_argument("--no-reference", action="store_true", help="skip the plain-numpy reference")
     ap.add_argument("--scaling", action="store_true",
                     help="also time 100, 1000 and 10000 trajectories per batch (cost per trajectory)")
-    ap.add_argument("--json", type=Path, default=None, help="also write the numbers here")
+    ap.add_argument("--json", type=Path, default=None, metavar="FILE", help="also write the numbers here (JSON)")
     args = ap.parse_args(argv)
     threads = args.threads or (default_threads() if args.device == "cpu" else 1)
+    for name in ("trajectories", "steps", "reference_steps", "repeats"):
+        if getattr(args, name) < 1:
+            ap.error(f"--{name.replace('_', '-')} must be at least 1")
+    init_warp(args.device)  # start-up messages before the table
     p, pos, vel = _launch(args.trajectories)
     t_end = 250.0
     results = {"device": args.device, "threads": threads, "trajectories": args.trajectories,
@@ -136,7 +149,7 @@ def main(argv=None) -> int:
           f"device={args.device}, threads={threads}")
     rows = {}
     for label, tiers, bessel in (("brute", "brute", "exact"), ("tiered", "auto", "table")):
-        num = Numerics(dt=args.dt, history=args.history, tiers=tiers, bessel=bessel)
+        num = Numerics(dt=args.dt, history=args.history, tiers=tiers, bessel=bessel, tol=args.tol)
         wall, share, terms, plan = time_engine(p, pos, vel, num, steps=args.steps, threads=threads,
                                                device=args.device, repeats=args.repeats)
         per_traj_step = wall / (args.steps * args.trajectories)
@@ -146,7 +159,7 @@ def main(argv=None) -> int:
         rows[label] = dict(wall_s=wall, kernel_share=share, terms_per_traj_step=terms,
                            traj_step_s=per_traj_step, trajectories_per_s_t250=traj_per_s,
                            trajectories_per_s_per_core=traj_per_s / threads, terms_per_s=terms_per_s,
-                           ceiling_terms_per_s=ceiling, flops_per_term=FLOPS_PER_TERM[bessel],
+                           ns_per_term=1e9 / terms_per_s, ceiling_terms_per_s=ceiling, flops_per_term=FLOPS_PER_TERM[bessel],
                            ceiling_fraction=terms_per_s / ceiling if args.device == "cpu" else None,
                            plan=plan.describe())
     ref_mod = None if args.no_reference else _load_reference()
@@ -156,18 +169,20 @@ def main(argv=None) -> int:
         ref_traj_step = wall / (args.reference_steps * args.trajectories)
         rows["numpy"] = dict(wall_s=wall, traj_step_s=ref_traj_step,
                              trajectories_per_s_t250=1.0 / (ref_traj_step * t_end / args.dt),
-                             terms_per_s=rows["brute"]["terms_per_traj_step"] / ref_traj_step)
+                             terms_per_s=rows["brute"]["terms_per_traj_step"] / ref_traj_step,
+                             ns_per_term=1e9 * ref_traj_step / rows["brute"]["terms_per_traj_step"])
         for label in ("brute", "tiered"):
             rows[label]["ratio_to_numpy"] = ref_traj_step / rows[label]["traj_step_s"]
     results["rows"] = rows
     results["peak_flops"] = peak
-    print(f"{'path':8s} {'traj/s (t=250)':>15s} {'per core':>10s} {'terms/s':>10s} {'terms/step':>11s} "
+    print(f"{'path':8s} {'traj/s (t=250)':>15s} {'per core':>10s} {'terms/s':>10s} {'ns/term':>8s} {'terms/step':>11s} "
           f"{'kernel %':>9s} {'x numpy':>8s} {'of ceiling':>10s}")
     for label, r in rows.items():
         ratio = r.get("ratio_to_numpy")
         frac = r.get("ceiling_fraction")
         print(f"{label:8s} {r['trajectories_per_s_t250']:15.4g} "
               f"{r.get('trajectories_per_s_per_core', float('nan')):10.4g} {r['terms_per_s']:10.3g} "
+              f"{r['ns_per_term']:8.2f} "
               f"{r.get('terms_per_traj_step', float('nan')):11.0f} "
               f"{100 * r.get('kernel_share', float('nan')):9.1f} "
               f"{(ratio if ratio else float('nan')):8.1f} "

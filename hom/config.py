@@ -19,7 +19,14 @@ import numpy as np
 from hom.errors import ConfigError, HomError
 from hom.params import AlphaModel, ModelParams, from_bath
 
-PRESET_DIR = Path(__file__).resolve().parents[1] / "data" / "presets"
+def _preset_dir() -> Path:
+    """The shipped presets: data/presets/ of a source tree, else the installed hom.presets."""
+    here = Path(__file__).resolve().parent
+    source = here.parent / "data" / "presets"
+    return source if source.is_dir() else here / "presets"  # an install maps them to hom/presets
+
+
+PRESET_DIR = _preset_dir()
 LAMBDA_F = 2.0 * math.pi
 
 

@@ -107,7 +107,7 @@ def init_warp(device: str = "cpu") -> None:
             wp.init()
         global CUDA_DRIVER_MISSING
         CUDA_DRIVER_MISSING = CUDA_DRIVER_MISSING or bool(seen)
-        from kernels import walker
+        from hom.kernels import walker
 
         try:
             wp.get_device(device)
@@ -175,7 +175,7 @@ def bessel_table(spacing: float = BESSEL_TABLE_SPACING, x_max: float = BESSEL_TA
 
 def quadrature_struct(plan: HistoryPlan, numerics: Numerics, params: ModelParams, device: str):
     """The kernels' :class:`kernels.walker.HistoryQuadrature` for a plan, on ``device``."""
-    from kernels import walker
+    from hom.kernels import walker
 
     q = walker.HistoryQuadrature()
     q.tier_start = wp.array(plan.tier_start, dtype=int, device=device)
@@ -213,7 +213,7 @@ class Ensemble:
         split_flip: np.ndarray | None = None,
         split_halfwidth: float = 0.0,
     ):
-        from kernels import walker
+        from hom.kernels import walker
 
         init_warp(device)
         positions = np.ascontiguousarray(positions, dtype=np.float64)
@@ -284,7 +284,7 @@ class Ensemble:
     def force(self, numerics: Numerics | None = None) -> np.ndarray:
         """Wave force [trajectory, droplet, 2] on each droplet now, from the stored history,
         with this ensemble's quadrature or another one (``numerics``) over the same history."""
-        from kernels import walker
+        from hom.kernels import walker
 
         out = wp.zeros((self.n_traj, self.n_drop), dtype=wp.vec2d, device=self.device)
         wp.launch(walker.evaluate_force, dim=(self.n_traj, self.n_drop),
@@ -294,7 +294,7 @@ class Ensemble:
 
     def wavefield(self, x, y, *, trajectory: int = 0, numerics: Numerics | None = None) -> np.ndarray:
         """Wave height h(x, y) [len(y), len(x)] of one trajectory now; x, y [1/k_F] 1-D grids."""
-        from kernels import walker
+        from hom.kernels import walker
 
         xx, yy = np.meshgrid(np.asarray(x, float), np.asarray(y, float))
         pts = wp.array(np.stack([xx.ravel(), yy.ravel()], -1), dtype=wp.vec2d, device=self.device)

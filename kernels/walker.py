@@ -13,7 +13,7 @@ nodes of a tier never move as time advances. One tier of stride 1 is the brute-f
 
 import warp as wp
 
-from kernels.bessel import bessel_j0_j1x
+from hom.kernels.bessel import bessel_j0_j1x
 
 STATUS_OK = wp.constant(0)
 STATUS_DIVERGED = wp.constant(1)

@@ -4,7 +4,7 @@ import warp as wp
 from scipy import special
 
 from hom.engine import init_warp
-from kernels.bessel import bessel_j0, bessel_j0_j1x, bessel_j1
+from hom.kernels.bessel import bessel_j0, bessel_j0_j1x, bessel_j1
 
 
 @wp.kernel

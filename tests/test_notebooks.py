@@ -78,3 +78,14 @@ def test_notebook_is_paired_with_its_ipynb(path):
     a = [c.source.strip() for c in jupytext.read(path).cells]
     b = [c.source.strip() for c in nbformat.read(paired, as_version=4).cells]
     assert a == b, f"{paired.name} is out of date: jupytext --sync {path.name}"
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
+def test_kernelspec_matches_ipykernel(path):
+    """JupyterLab marks a notebook modified when its kernelspec differs from the kernel's own."""
+    from jupyter_client.kernelspec import KernelSpecManager
+
+    spec = KernelSpecManager().get_kernel_spec("python3")
+    for nb in (jupytext.read(path), nbformat.read(path.with_suffix(".ipynb"), as_version=4)):
+        ks = nb.metadata["kernelspec"]
+        assert (ks["name"], ks["display_name"]) == ("python3", spec.display_name)
