@@ -173,8 +173,12 @@ def bessel_table(spacing: float = BESSEL_TABLE_SPACING, x_max: float = BESSEL_TA
     return np.stack([j0, -j1, j1x, dj1x], axis=1)
 
 
-def quadrature_struct(plan: HistoryPlan, numerics: Numerics, params: ModelParams, device: str):
-    """The kernels' :class:`kernels.walker.HistoryQuadrature` for a plan, on ``device``."""
+def quadrature_struct(plan: HistoryPlan, numerics: Numerics, params: ModelParams, device: str,
+                      phase=None, n_drop: int = 2):
+    """The kernels' :class:`hom.kernels.walker.HistoryQuadrature` for a plan, on ``device``.
+
+    phase: bounce sign of each droplet [droplet] (+1 in phase, -1 out of phase; default all +1).
+    """
     from hom.kernels import walker
 
     q = walker.HistoryQuadrature()
@@ -191,6 +195,10 @@ def quadrature_struct(plan: HistoryPlan, numerics: Numerics, params: ModelParams
     else:
         q.table = wp.zeros(1, dtype=wp.vec4d, device=device)
         q.inv_delta = 0.0
+    signs = np.ones(n_drop) if phase is None else np.asarray(phase, dtype=np.float64)
+    if signs.shape != (n_drop,) or not np.all(np.abs(signs) == 1.0):
+        raise ParameterError(f"phase must be +1 or -1 for each of the {n_drop} droplets, got {phase!r}")
+    q.phase = wp.array(signs, dtype=wp.float64, device=device)
     return q
 
 
@@ -199,7 +207,8 @@ class Ensemble:
 
     positions, velocities: [trajectory, droplet, 2]; the past is a straight line at the initial
     velocity. ``split_flip`` [trajectory, droplet] (0/1) enables the ad hoc beam splitter with
-    ``split_halfwidth`` > 0 [1/k_F]. Step with :meth:`advance`; read with :meth:`state`.
+    ``split_halfwidth`` > 0 [1/k_F]. ``phase`` [droplet]: bounce sign of each droplet (+1 in
+    phase, the default; -1 half a Faraday period later). Step with :meth:`advance`; read with :meth:`state`.
     """
 
     def __init__(
@@ -212,6 +221,7 @@ class Ensemble:
         device: str = "cpu",
         split_flip: np.ndarray | None = None,
         split_halfwidth: float = 0.0,
+        phase=None,
     ):
         from hom.kernels import walker
 
@@ -244,7 +254,8 @@ class Ensemble:
         self.split_flip = wp.array(np.asarray(flips, dtype=np.int32), dtype=int, device=dev)
         self.split_done = wp.zeros((n_traj, n_drop), dtype=int, device=dev)
         self.split_halfwidth = float(split_halfwidth)
-        self._quadrature = quadrature_struct(self.plan, numerics, params, dev)
+        self.phase = None if phase is None else np.asarray(phase, dtype=np.float64)
+        self._quadrature = quadrature_struct(self.plan, numerics, params, dev, phase=self.phase, n_drop=n_drop)
         speed = params.speed if params.walks else 1.0
         self.speed_limit = SPEED_LIMIT_FACTOR * max(speed, 1.0)
         wp.launch(walker.fill_straight_history, dim=(n_traj, n_drop, cap),
@@ -279,7 +290,7 @@ class Ensemble:
         plan = numerics.plan(self.params)
         if plan.capacity > self.plan.capacity:
             raise ParameterError("numerics: that quadrature needs a longer history than is stored")
-        return quadrature_struct(plan, numerics, self.params, self.device)
+        return quadrature_struct(plan, numerics, self.params, self.device, phase=self.phase, n_drop=self.n_drop)
 
     def force(self, numerics: Numerics | None = None) -> np.ndarray:
         """Wave force [trajectory, droplet, 2] on each droplet now, from the stored history,
@@ -352,9 +363,10 @@ def decided(pos: np.ndarray, vel: np.ndarray, params: ModelParams) -> np.ndarray
     return (d >= STOP_MIN_DISTANCE) & (partner_turn_bound(pos, vel, params) < STOP_MAX_TURN)
 
 
-def _run_shard(params, positions, velocities, numerics, device, marks, split_flip, split_halfwidth, early_stop):
+def _run_shard(params, positions, velocities, numerics, device, marks, split_flip, split_halfwidth, early_stop,
+               phase):
     ens = Ensemble(params, positions, velocities, numerics=numerics, device=device,
-                   split_flip=split_flip, split_halfwidth=split_halfwidth)
+                   split_flip=split_flip, split_halfwidth=split_halfwidth, phase=phase)
     n_traj = positions.shape[0]
     n_rec = len(marks)
     pos_rec = np.empty((n_traj, positions.shape[1], n_rec, 2))
@@ -409,6 +421,7 @@ def run_batch(
     split_halfwidth: float = 0.0,
     early_stop: bool = False,
     return_decided: bool = False,
+    phase=None,
 ):
     """Integrate a batch; return positions, velocities [trajectory, droplet, record, 2], status
     (and, with ``return_decided``, decided_at [trajectory] in T_F M_e, NaN if never stopped).
@@ -434,7 +447,7 @@ def run_batch(
     def shard(k):
         a, b = bounds[k], bounds[k + 1]
         return _run_shard(params, positions[a:b], np.asarray(velocities)[a:b], numerics, device,
-                          marks, flips[a:b], split_halfwidth, early_stop)
+                          marks, flips[a:b], split_halfwidth, early_stop, phase)
 
     if threads == 1:
         parts = [shard(0)]
@@ -465,13 +478,15 @@ def simulate(
     threads: int | None = None,
     split_flip=None,
     split_halfwidth: float = 0.0,
+    phase=None,
 ) -> xr.Dataset:
     """Integrate trajectories of any number of droplets and return them as a Dataset.
 
     positions, velocities: [trajectory, droplet, 2] in 1/k_F and 1/(k_F T_F M_e); the droplets
     are already walking (straight past at the initial velocity). Returns ``x``, ``y``, ``vx``,
     ``vy`` with dims (trajectory, droplet, time) and a ``status`` per trajectory (0 ok,
-    1 diverged); the parameters and numerics are attributes.
+    1 diverged); the parameters and numerics are attributes. ``phase``: bounce sign per droplet
+    (+1 in phase, -1 out of phase; docs/model.md section 5.5).
     """
     numerics = Numerics(dt=dt, history=history, tiers=tiers, tol=tol, bessel=bessel)
     positions = np.asarray(positions, dtype=np.float64)
@@ -485,7 +500,7 @@ def simulate(
     _, marks = record_schedule(t_end, dt, record_every or t_end)
     pos, vel, status = run_batch(params, positions, velocities, t_end=t_end, numerics=numerics,
                                  marks=marks, device=device, threads=threads,
-                                 split_flip=split_flip, split_halfwidth=split_halfwidth)
+                                 split_flip=split_flip, split_halfwidth=split_halfwidth, phase=phase)
     return trajectories_dataset(pos, vel, status, np.array(marks) * dt, params, numerics)
 
 

@@ -26,7 +26,9 @@ class HistoryQuadrature:
     tier_start, tier_stride: first lag and spacing of each tier [steps]; n_last: intervals of the
     last tier; corr: end correction of the trapezoid weights; dt [T_F M_e];
     inv_zeps[l] = 1 / (l dt + 1/M_e); alpha_hat: spatial damping; table: (J0, J0', J1/x, (J1/x)')
-    at x = k / inv_delta, used when inv_delta > 0 (else the exact Bessel functions).
+    at x = k / inv_delta, used when inv_delta > 0 (else the exact Bessel functions);
+    phase[j]: sign of droplet j's bounce (+1, or -1 half a Faraday period later). Droplet j's
+    wave acts on droplet i with the sign phase[i] * phase[j] (docs/model.md section 5.5).
     """
 
     tier_start: wp.array(dtype=int)
@@ -38,6 +40,7 @@ class HistoryQuadrature:
     alpha_hat: wp.float64
     table: wp.array(dtype=wp.vec4d)
     inv_delta: wp.float64
+    phase: wp.array(dtype=wp.float64)
 
 
 @wp.func
@@ -117,7 +120,9 @@ def history_force(
     Lag 0 is the droplets' evaluation positions ``eval_pos[b, j]``; lag l >= 1 is read from the
     ring (``step`` >= cap, so ``step - l`` is never negative). Tier k spans lags from its aligned
     start to the next tier's aligned start, every tier_stride[k] steps, with an end-corrected
-    trapezoid rule; the last tier has n_last intervals and a plain cut. Returns force / beta.
+    trapezoid rule; the last tier has n_last intervals and a plain cut. Each source droplet's
+    sum enters with the sign q.phase[i] * q.phase[j] (q.phase[j] for a point that is no droplet).
+    Returns force / beta.
     """
     cap = hist.shape[2]
     n_drop = eval_pos.shape[1]
@@ -155,7 +160,10 @@ def history_force(
                 if slot < 0:
                     slot += cap
             l_start = l_start + n * m
-        total += acc
+        sign = q.phase[j]
+        if i >= 0:
+            sign = sign * q.phase[i]
+        total += sign * acc
     return total
 
 
