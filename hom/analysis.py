@@ -157,23 +157,34 @@ def find_dips(tau, p_unc, *, error=None, min_depth: float = 0.1, n_sigma: float 
     return dips
 
 
+def _blocks(ds: xr.Dataset):
+    """(selection, labels) for every point (and angle, on an angle axis) of a sweep."""
+    for k in range(ds.sizes["point"]):
+        name = str(ds.point_name.values[k])
+        if "angle" in ds.dims:
+            for g in range(ds.sizes["angle"]):
+                yield {"point": k, "angle": g}, {"point": name, "angle": float(ds.angle.values[g])}
+        else:
+            yield {"point": k}, {"point": name}
+
+
 def dip_table(ds: xr.Dataset, **kwargs) -> list[dict]:
-    """:func:`find_dips` for every point of a sweep; rows with the point name."""
+    """:func:`find_dips` for every point (and angle) of a sweep; rows carry the point name (and
+    the angle [degree])."""
     prob = probabilities(ds)
     rows = []
     bound = [c for c in CLASSES if c not in ("uncorrelated", "unresolved")]
-    for k in range(ds.sizes["point"]):
-        pr = prob.isel(point=k)
+    for sel, labels in _blocks(ds):
+        pr = prob.isel(sel)
         p_unc = pr.probability.sel(outcome_class="uncorrelated").values
         err = pr.error.sel(outcome_class="uncorrelated").values
         cls = {c: pr.probability.sel(outcome_class=c).values for c in bound}
-        name = str(ds.point_name.values[k])
         dips = find_dips(ds.tau.values, p_unc, error=err, class_probs=cls, **kwargs)
         if not dips:
-            rows.append({"point": name, "tau": np.nan, "depth": 0.0, "visibility": 0.0, "width": np.nan,
+            rows.append({**labels, "tau": np.nan, "depth": 0.0, "visibility": 0.0, "width": np.nan,
                          "classes": [], "open": False})
         for d in dips:
-            rows.append({"point": name, **d})
+            rows.append({**labels, **d})
     return rows
 
 
@@ -188,7 +199,7 @@ def classes_seen(ds: xr.Dataset, *, threshold: float = MARKER_THRESHOLD, tau_max
     prob = prob.sel(tau=prob.tau[(prob.tau >= -1e-12) & (prob.tau <= tau_max + 1e-9)])
     out = {}
     for k in range(ds.sizes["point"]):
-        pk = prob.isel(point=k)
+        pk = prob.isel(point=k)  # on an angle axis: seen at some angle
         classes = [c for c in CLASSES if c not in ("uncorrelated", "unresolved")
                    and float(pk.sel(outcome_class=c).max()) > threshold]
         families = [f for f, members in FAMILIES.items()
@@ -197,8 +208,9 @@ def classes_seen(ds: xr.Dataset, *, threshold: float = MARKER_THRESHOLD, tau_max
     return out
 
 
-def representatives(ds: xr.Dataset, *, include_unresolved: bool = False) -> dict[str, tuple[int, int, int]]:
-    """One (point, tau, realisation) index per class present, settled cases first."""
+def representatives(ds: xr.Dataset, *, include_unresolved: bool = False) -> dict[str, tuple[int, ...]]:
+    """One (point, tau, realisation) index per class present, settled cases first
+    ((point, angle, tau, realisation) on an angle axis)."""
     out = {}
     codes = ds["outcome"].values
     settled = ds["settled"].values if "settled" in ds else np.ones_like(codes)
@@ -213,24 +225,31 @@ def representatives(ds: xr.Dataset, *, include_unresolved: bool = False) -> dict
     return out
 
 
-def resimulate(ds: xr.Dataset, point: int, tau: int, realisation: int, *, every: float = 0.5):
+def resimulate(ds: xr.Dataset, point: int, tau: int, realisation: int, *, every: float = 0.5,
+               angle: int = -1, full: bool = False):
     """Rerun one realisation of a sweep from its recorded config, keeping the whole trajectory.
 
-    Returns x, y [droplet, time] in 1/k_F and the times. Trajectories are independent of the
-    batch they ran in, so this reproduces the sweep's run exactly.
+    Returns x, y [droplet, time] in 1/k_F and the times (``angle``: index on an angle axis).
+    Trajectories are independent of the batch they ran in, so this reproduces the sweep's run
+    exactly. With ``full`` the whole chunk result of :func:`hom.sweep.run_chunk` is returned
+    instead (trajectory_position and _velocity [1, droplet, time, 2], outcome, ...) with "times".
     """
     from hom.config import resolve
     from hom.sweep import Chunk, _marks, run_chunk
 
     cfg = resolve(config_of(ds)["raw"]).with_overrides(output={"save_trajectories": True, "trajectory_every": every})
-    r = run_chunk(cfg.to_json(), Chunk(point, tau, realisation, realisation + 1))
-    pos = r["trajectory_position"][0]
+    if angle < 0 and "angle" in ds.dims:
+        raise DatasetError("this sweep has an angle axis: give angle=INDEX")
+    r = run_chunk(cfg.to_json(), Chunk(point, tau, realisation, realisation + 1, angle=angle))
     times = np.array(_marks(cfg)[2]) * cfg.section("run")["dt"]
+    if full:
+        return {**r, "times": times}
+    pos = r["trajectory_position"][0]
     return pos[..., 0], pos[..., 1], times
 
 
 def wavefield_at(ds: xr.Dataset, point: int, tau: int, realisation: int, *, time: float,
-                 half_width: float = 4 * 2 * np.pi, n: int = 121):
+                 half_width: float = 4 * 2 * np.pi, n: int = 121, angle: int = -1):
     """Rerun one realisation to ``time`` and evaluate its wave h(x, y) around the pair.
 
     Returns x, y (1-D grids in 1/k_F, centred on the pair's midpoint), h [len(y), len(x)] and
@@ -238,12 +257,13 @@ def wavefield_at(ds: xr.Dataset, point: int, tau: int, realisation: int, *, time
     """
     from hom.config import resolve
     from hom.engine import Ensemble
-    from hom.sweep import Chunk, chunk_launch, point_params, run_numerics
+    from hom.sweep import Chunk, chunk_launch, phase_signs, point_params, run_numerics
 
     cfg = resolve(config_of(ds)["raw"])
     run = cfg.section("run")
-    pos, vel, _ = chunk_launch(cfg, Chunk(point, tau, realisation, realisation + 1))
-    ens = Ensemble(point_params(cfg, point), pos, vel, numerics=run_numerics(cfg), device=run["device"])
+    pos, vel, _ = chunk_launch(cfg, Chunk(point, tau, realisation, realisation + 1, angle=angle))
+    ens = Ensemble(point_params(cfg, point), pos, vel, numerics=run_numerics(cfg), device=run["device"],
+                   phase=phase_signs(cfg))
     ens.advance(int(round(time / run["dt"])))
     p, _, _ = ens.state()
     centre = p[0].mean(axis=0)
@@ -419,20 +439,18 @@ def summary_text(ds: xr.Dataset) -> str:
     prob = probabilities(ds)
     dips = dip_table(ds)
     lines = [str(ds.attrs.get("title", "hom sweep"))]
-    extra_dims = [d for d in prob.probability.dims if d not in ("point", "tau", "outcome_class")]
-    for k in range(ds.sizes["point"]):
-        pk = prob.probability.isel(point=k)
-        if extra_dims:  # e.g. an angle axis: one block per value
-            pk = pk.stack(_extra=extra_dims).isel(_extra=0)
+    for sel, labels in _blocks(ds):
+        k = sel["point"]
+        pk = prob.probability.isel(sel)
         present = [c for c in CLASSES if float(pk.sel(outcome_class=c).max()) > 0]
         widths = [max(6, len(c)) for c in present]
-        lines += ["", _point_header(ds, k),
+        header = _point_header(ds, k) + (f", angle {labels['angle']:g} degrees" if "angle" in labels else "")
+        lines += ["", header,
                   "  tau/lambda_F " + " ".join(f"{c:>{w}}" for c, w in zip(present, widths)) + "   (% of runs)"]
         for t in range(ds.sizes["tau"]):
             row = [100.0 * float(pk.isel(tau=t).sel(outcome_class=c)) for c in present]
             lines.append(f"  {float(ds.tau.values[t]):12.2f} " + " ".join(f"{v:{w}.1f}" for v, w in zip(row, widths)))
-        name = str(ds.point_name.values[k])
-        found = [d for d in dips if d["point"] == name and d["depth"] > 0]
+        found = [d for d in dips if all(d.get(key) == v for key, v in labels.items()) and d["depth"] > 0]
         if not found:
             lines.append("  dips: none")
         for d in found:

@@ -75,7 +75,10 @@ SCHEMA: dict[str, dict[str, Key]] = {
     },
     "launch": {
         "r1": Key(_NUM, 100.0, "1/k_F", "(0, 10000]", "start distance of droplet 1", 0.0, 1e4),
-        "angle_deg": Key(_NUM, 90.0, "degree", "(0, 180)", "angle between the two paths", 0.0, 180.0),
+        "angle_deg": Key((int, float, list), 90.0, "degree", "(0, 180), or a list of such",
+                         "angle between the two paths; a list adds a dataset dimension angle", 0.0, 180.0),
+        "phase": Key(str, "in", "", "in, out", "bounce phase of the pair: in phase, or half a Faraday period "
+                     "apart (docs/model.md section 5.5)", choices=("in", "out")),
         "jitter": Key(bool, True, "", "true, false", "jitter start points in a disk of diameter d_hat"),
         "separation": Key(_NUM, 1.2, "lambda_F", "(0, 20]", "parallel experiment: initial distance", 0.0, 20.0),
     },
@@ -127,6 +130,13 @@ def _check_value(where: str, key: Key, value):
         if not isinstance(value, bool):
             raise ConfigError(f"{where} must be true or false, got {value!r}")
         return value
+    if isinstance(key.kind, tuple) and list in key.kind:  # a number, or a list of numbers
+        values = value if isinstance(value, list) else [value]
+        if not values:
+            raise ConfigError(f"{where} must be a number or a non-empty list; allowed {key.allowed}")
+        scalar = Key(_NUM, key.default, key.unit, key.allowed.split(", or")[0], key.doc, key.lo, key.hi)
+        checked = [_check_value(where, scalar, v) for v in values]
+        return checked if isinstance(value, list) else checked[0]
     if key.kind is list:
         if not isinstance(value, list) or not value:
             raise ConfigError(f"{where} must be a non-empty list; allowed {key.allowed}")
@@ -207,6 +217,12 @@ class SweepConfig:
     @property
     def points(self) -> list[dict]:
         return self.data["points"]
+
+    @property
+    def angles(self) -> list[float] | None:
+        """Crossing angles [degree] of an angle axis, or None when the angle is one number."""
+        value = self.data["launch"]["angle_deg"]
+        return [float(v) for v in value] if isinstance(value, list) else None
 
     @property
     def taus(self) -> np.ndarray:
@@ -337,6 +353,8 @@ def schema_markdown() -> str:
     lines = ["| key | type | unit | allowed | default | meaning |", "|---|---|---|---|---|---|"]
 
     def kind(k: Key) -> str:
+        if isinstance(k.kind, tuple) and list in k.kind:
+            return "number or list"
         return {int: "integer", bool: "boolean", str: "string", list: "list"}.get(k.kind, "number")
 
     for section, keys in SCHEMA.items():

@@ -37,14 +37,19 @@ REFERENCE = ("R. N. Valani, A. C. Slim and T. Simula, Hong-Ou-Mandel-like two-dr
 
 @dataclass(frozen=True)
 class Chunk:
+    """One point, one tau (and one angle of an angle axis; -1 without one), realisations
+    start..stop-1."""
+
     point: int
     tau: int
     start: int
     stop: int
+    angle: int = -1
 
     @property
     def key(self) -> str:
-        return f"p{self.point:03d}-t{self.tau:04d}-r{self.start:07d}-{self.stop:07d}"
+        angle = f"-a{self.angle:03d}" if self.angle >= 0 else ""
+        return f"p{self.point:03d}{angle}-t{self.tau:04d}-r{self.start:07d}-{self.stop:07d}"
 
     @property
     def size(self) -> int:
@@ -54,8 +59,20 @@ class Chunk:
 def plan_chunks(cfg: SweepConfig) -> list[Chunk]:
     n_real = cfg.section("run")["realisations"]
     size = cfg.section("output")["chunk_size"]
-    return [Chunk(p, t, a, min(a + size, n_real))
-            for p in range(len(cfg.points)) for t in range(len(cfg.taus)) for a in range(0, n_real, size)]
+    angles = range(len(cfg.angles)) if cfg.angles else [-1]
+    return [Chunk(p, t, a, min(a + size, n_real), angle=g)
+            for p in range(len(cfg.points)) for g in angles for t in range(len(cfg.taus))
+            for a in range(0, n_real, size)]
+
+
+def chunk_angle(cfg: SweepConfig, chunk: Chunk) -> float:
+    """The crossing angle [degree] of a chunk."""
+    return cfg.angles[chunk.angle] if chunk.angle >= 0 else cfg.section("launch")["angle_deg"]
+
+
+def phase_signs(cfg: SweepConfig) -> np.ndarray:
+    """Bounce sign of each droplet (docs/model.md section 5.5)."""
+    return np.array([1.0, 1.0 if cfg.section("launch")["phase"] == "in" else -1.0])
 
 
 def point_params(cfg: SweepConfig, point: int) -> ModelParams:
@@ -94,7 +111,7 @@ def chunk_launch(cfg: SweepConfig, chunk: Chunk):
     else:
         tau = cfg.taus[chunk.tau] * LAMBDA_F
         pos, vel = hom_launch(tau, speed, d_hat=point["d_hat"], seed=seed, realisations=index,
-                              r1=launch["r1"], angle_deg=launch["angle_deg"], jitter=launch["jitter"])
+                              r1=launch["r1"], angle_deg=chunk_angle(cfg, chunk), jitter=launch["jitter"])
     flips = np.zeros((index.size, 2), dtype=np.int32)
     if cfg.section("splitter")["enabled"]:
         for k, g in enumerate(index):
@@ -134,7 +151,7 @@ def run_chunk(config_json: str, chunk: Chunk, threads: int | None = None) -> dic
     splitter = cfg.section("splitter")
     pos, vel, status, decided_at = run_batch(
         params, pos0, vel0, t_end=run["t_end"], numerics=numerics, marks=marks, device=run["device"],
-        threads=threads, split_flip=flips, early_stop=run["early_stop"], return_decided=True,
+        threads=threads, split_flip=flips, early_stop=run["early_stop"], return_decided=True, phase=phase_signs(cfg),
         split_halfwidth=splitter["halfwidth"] * LAMBDA_F if splitter["enabled"] else 0.0)
     index = {m: k for k, m in enumerate(marks)}
     w = [index[m] for m in window]
@@ -270,10 +287,17 @@ def _atomic_write_text(path: Path, text: str) -> None:
 
 
 def git_commit() -> str:
+    """The source tree's commit, with "+dirty" when it has uncommitted changes ("unknown" outside
+    a git checkout). Taken when a sweep starts: the code that computed it."""
+    root = Path(__file__).resolve().parents[1]
     try:
-        out = subprocess.run(["git", "rev-parse", "HEAD"], cwd=Path(__file__).resolve().parents[1],
-                             capture_output=True, text=True, timeout=5)
-        return out.stdout.strip() or "unknown"
+        out = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True, timeout=5)
+        commit = out.stdout.strip()
+        if not commit or out.returncode != 0:
+            return "unknown"
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=root,
+                               capture_output=True, text=True, timeout=5).stdout.strip()
+        return commit + ("+dirty" if dirty else "")
     except (OSError, subprocess.SubprocessError):
         return "unknown"
 
@@ -294,10 +318,13 @@ POINT_COORDS = {
 
 
 
-def assemble(cfg: SweepConfig, parts: PartStore, chunks: list[Chunk], *, command: str = "") -> xr.Dataset:
-    """Gather every chunk into one Dataset with dims (point, tau, realisation[, droplet, time])."""
+def assemble(cfg: SweepConfig, parts: PartStore, chunks: list[Chunk], *, command: str = "",
+             commit: str | None = None) -> xr.Dataset:
+    """Gather every chunk into one Dataset with dims (point[, angle], tau, realisation[, droplet,
+    time]); ``commit``: the code's git commit when the sweep started."""
     n_p, n_t, n_r = len(cfg.points), len(cfg.taus), cfg.section("run")["realisations"]
-    shape = (n_p, n_t, n_r)
+    angles = cfg.angles
+    shape = (n_p, len(angles), n_t, n_r) if angles else (n_p, n_t, n_r)
     outcome = np.full(shape, -1, dtype=np.int8)
     arrays = {k: np.full(shape, np.nan) for k in ("mean_separation", "min_separation", "max_separation")}
     settled = np.zeros(shape, dtype=np.int8)
@@ -313,7 +340,7 @@ def assemble(cfg: SweepConfig, parts: PartStore, chunks: list[Chunk], *, command
         traj_vel = np.full_like(traj_pos, np.nan)
     for c in chunks:
         r = parts.load(c)
-        sl = (c.point, c.tau, slice(c.start, c.stop))
+        sl = (c.point, c.angle, c.tau, slice(c.start, c.stop)) if angles else (c.point, c.tau, slice(c.start, c.stop))
         outcome[sl] = r["outcome"]
         for k in arrays:
             arrays[k][sl] = r[k]
@@ -326,7 +353,7 @@ def assemble(cfg: SweepConfig, parts: PartStore, chunks: list[Chunk], *, command
         if traj:
             traj_pos[sl] = r["trajectory_position"]
             traj_vel[sl] = r["trajectory_velocity"]
-    dims = ("point", "tau", "realisation")
+    dims = ("point", "angle", "tau", "realisation") if angles else ("point", "tau", "realisation")
     ddims = dims + ("droplet",)
     data_vars = {
         "outcome": (dims, outcome, {"long_name": "late-time outcome class", "units": "1", **flag_attrs()}),
@@ -356,6 +383,9 @@ def assemble(cfg: SweepConfig, parts: PartStore, chunks: list[Chunk], *, command
         "realisation": ("realisation", np.arange(n_r), {"long_name": "global realisation index", "units": "1"}),
         "droplet": ("droplet", np.arange(2), {"long_name": "droplet index", "units": "1"}),
     }
+    if angles:
+        coords["angle"] = ("angle", np.array(angles, dtype=float),
+                           {"long_name": "angle between the two droplets' paths", "units": "degree"})
     for k, (unit, name) in POINT_COORDS.items():
         attrs = model_attrs(name, unit) if unit in MODEL_UNITS else {"long_name": name, "units": unit}
         coords[k] = ("point", np.array([p[k] for p in cfg.points], dtype=float), attrs)
@@ -380,8 +410,10 @@ def assemble(cfg: SweepConfig, parts: PartStore, chunks: list[Chunk], *, command
         "references": REFERENCE,
         "hom_version": __version__,
         "warp_version": warp.config.version,
-        "git_commit": git_commit(),
+        "git_commit": commit or git_commit(),
         "experiment": cfg.data["experiment"],
+        "phase": cfg.section("launch")["phase"],
+        "angle_deg": (" ".join(f"{a:g}" for a in angles) if angles else f"{cfg.section('launch')['angle_deg']:g}"),
         "config_json": cfg.to_json(),
     }
     return xr.Dataset(data_vars, coords=coords, attrs=attrs)
@@ -436,6 +468,7 @@ def run_sweep(cfg: SweepConfig, out, *, workers: int | None = None, scheduler: s
 def _run_locked(cfg, out, *, workers, scheduler, resume, progress, threads, command) -> Path:
     from tqdm.auto import tqdm
 
+    commit = git_commit()
     parts = PartStore(out, cfg)
     parts.open(resume=resume)
     chunks = plan_chunks(cfg)
@@ -458,7 +491,7 @@ def _run_locked(cfg, out, *, workers, scheduler, resume, progress, threads, comm
             _run_embedded(config_json, todo, parts, bar, threads=threads, device=device)
     finally:
         bar.close()
-    ds = assemble(cfg, parts, chunks, command=command)
+    ds = assemble(cfg, parts, chunks, command=command, commit=commit)
     write_netcdf(ds, out)
     parts.remove()
     return out

@@ -61,8 +61,9 @@ class ReferenceWalkers:
         lags = np.arange(1, self.n_lags)[:, None, None, None]
         self.past = self.r[None] - self.v[None] * lags * dt  # [lag-1, traj, droplet, 2]
 
-    def force(self, r_eval, past):
-        """F [traj, droplet, 2] on each droplet at r_eval, lags 1.. from ``past``."""
+    def force(self, r_eval, past, sign=None):
+        """F [traj, droplet, 2] on each droplet at r_eval, lags 1.. from ``past``; ``sign``
+        [i, j] multiplies source j's wave acting on droplet i (default all 1: in phase)."""
         pts = np.concatenate([r_eval[None], past[: self.n_lags - 1]])  # [lag, traj, src, 2]
         d = r_eval[None, :, :, None, :] - pts[:, :, None, :, :]  # [lag, traj, i, j, 2]
         rho = np.sqrt((d**2).sum(-1))
@@ -72,6 +73,8 @@ class ReferenceWalkers:
         a = a[:, None, None, None]
         g = (j1x + 2 * a * special.j0(rho)) * np.exp(-a * rho**2)
         weighted = (self.w[:, None, None, None] * g)[..., None] * d
+        if sign is not None:
+            weighted = weighted * np.asarray(sign, dtype=float)[None, None, :, :, None]
         return self.beta * weighted.sum(axis=(0, 3))
 
     def step(self):

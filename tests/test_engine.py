@@ -203,3 +203,54 @@ def test_early_stop_leaves_outcomes_of_a_small_sweep_unchanged(tmp_path):
                                    progress=False))
     assert np.isfinite(a.decided_at).any() and np.isnan(b.decided_at).all()
     np.testing.assert_array_equal(a.outcome.values, b.outcome.values)
+
+
+def _stored_past(ens, n_lags):
+    """Ring contents as the reference's ``past`` [lag-1, traj, droplet, 2] (lags 1..n_lags-1)."""
+    hist = ens.hist.numpy()
+    cap = hist.shape[2]
+    slots = [(ens.step - lag) % cap for lag in range(1, n_lags)]
+    return np.moveaxis(hist[:, :, slots], 2, 0)
+
+
+def test_out_of_phase_partner_force_flips_and_self_force_does_not(point_c):
+    from hom.engine import Ensemble
+
+    p = point_c
+    pos, vel = nominal_launch(1.0, p.speed, r1=6.0)
+    num = Numerics(tiers="brute", bessel="exact")
+    out = Ensemble(p, pos[None], vel[None], numerics=num, phase=[1.0, -1.0])
+    out.advance(40)  # histories that curve through the encounter
+    r_now = out.state()[0]
+    ref = ReferenceWalkers(p.kappa, p.beta, p.alpha_hat, p.memory, r_now, r_now, dt=num.dt, window=num.history)
+    past = _stored_past(out, ref.n_lags)
+    self_only = ref.force(r_now, past, sign=np.eye(2))
+    partner_only = ref.force(r_now, past, sign=1.0 - np.eye(2))
+    assert np.max(np.abs(partner_only)) > 0.05 * np.max(np.abs(self_only))  # the partner matters here
+    scale = np.max(np.abs(self_only))
+    np.testing.assert_allclose(out.force(), self_only - partner_only, rtol=0, atol=1e-10 * scale)
+    same = Ensemble(p, pos[None], vel[None], numerics=num)  # in phase, on the out-of-phase history
+    same.hist.assign(out.hist)
+    same.pos.assign(out.pos)
+    same.step = out.step
+    np.testing.assert_allclose(same.force(), self_only + partner_only, rtol=0, atol=1e-10 * scale)
+
+
+def test_out_of_phase_launch_keeps_the_mirror_symmetry(point_c):
+    pos, vel = nominal_launch(0.0, point_c.speed, r1=12.0)
+    ds = simulate(point_c, pos[None], vel[None], t_end=30.0, record_every=2.0, phase=[1.0, -1.0])
+    x, y = ds.x.values[0], ds.y.values[0]
+    np.testing.assert_allclose(x[1], -x[0], atol=1e-9)
+    np.testing.assert_allclose(y[1], y[0], atol=1e-9)
+    inphase = simulate(point_c, pos[None], vel[None], t_end=30.0, record_every=2.0)
+    assert np.max(np.abs(inphase.x.values - ds.x.values)) > 1e-3  # the sign changed the run
+
+
+def test_in_phase_is_the_default_bitwise(point_c):
+    pos, vel = nominal_launch(2.0, point_c.speed, r1=8.0)
+    a = simulate(point_c, pos[None], vel[None], t_end=10.0, record_every=1.0)
+    b = simulate(point_c, pos[None], vel[None], t_end=10.0, record_every=1.0, phase=[1.0, 1.0])
+    np.testing.assert_array_equal(a.x.values, b.x.values)
+    np.testing.assert_array_equal(a.vy.values, b.vy.values)
+    with pytest.raises(ParameterError, match="phase"):
+        simulate(point_c, pos[None], vel[None], t_end=1.0, phase=[1.0, 0.5])

@@ -368,3 +368,51 @@ def test_analysis_cli_prints_the_table_and_rejects_a_foreign_file(tiny_run, tmp_
     res = subprocess.run([sys.executable, "-m", "hom.analysis", str(bad)], capture_output=True, text=True,
                          cwd=ROOT, timeout=120)
     assert res.returncode == 2 and "Traceback" not in res.stderr and res.stderr.count("\n") == 1
+
+
+def test_angle_axis_and_phase(tmp_path, monkeypatch):
+    from hom.analysis import dip_table, summary_text
+
+    cfg = load_preset("tiny").with_overrides(launch={"angle_deg": [60, 90], "phase": "out"})
+    assert cfg.angles == [60.0, 90.0]
+    out = tmp_path / "angles.nc"
+    real = sweep.run_chunk
+    calls = {"n": 0}
+
+    def flaky(*args, **kwargs):
+        calls["n"] += 1
+        if calls["n"] == 5:
+            raise KeyboardInterrupt
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(sweep, "run_chunk", flaky)
+    with pytest.raises(KeyboardInterrupt):
+        sweep.run_sweep(cfg, out, progress=False, threads=1)
+    monkeypatch.setattr(sweep, "run_chunk", real)
+    sweep.run_sweep(cfg, out, resume=True, progress=False)
+    ds = open_sweep(out)
+    assert ds.outcome.dims == ("point", "angle", "tau", "realisation")
+    assert ds.angle.values.tolist() == [60.0, 90.0] and ds.angle.attrs["units"] == "degree"
+    assert ds.attrs["phase"] == "out"
+    # the 90-degree slice is the single-angle run with the same seed
+    single = open_sweep(sweep.run_sweep(load_preset("tiny").with_overrides(launch={"phase": "out"}),
+                                        tmp_path / "single.nc", progress=False))
+    np.testing.assert_array_equal(ds.outcome.isel(angle=1).values, single.outcome.values)
+    np.testing.assert_array_equal(ds.x_final.isel(angle=1).values, single.x_final.values)
+    assert not np.array_equal(ds.x_final.isel(angle=0).values, single.x_final.values)
+    prob = probabilities(ds)
+    assert prob.probability.dims == ("point", "angle", "tau", "outcome_class")
+    np.testing.assert_allclose(prob.probability.sum("outcome_class"), 1.0)
+    rows = dip_table(ds)
+    assert {r["angle"] for r in rows} == {60.0, 90.0}
+    assert "angle 60 degrees" in summary_text(ds)
+    inphase = open_sweep(sweep.run_sweep(load_preset("tiny"), tmp_path / "in.nc", progress=False))
+    assert inphase.attrs["phase"] == "in"
+    assert not np.array_equal(inphase.x_final.values, single.x_final.values)
+
+
+def test_angle_axis_on_a_local_cluster(tmp_path):
+    cfg = load_preset("tiny").with_overrides(launch={"angle_deg": [75, 90]})
+    a = sweep.run_sweep(cfg, tmp_path / "emb.nc", progress=False)
+    b = sweep.run_sweep(cfg, tmp_path / "dask.nc", progress=False, workers=2)
+    _same_data(open_sweep(a), open_sweep(b))
