@@ -115,39 +115,73 @@ def _lead(rel: np.ndarray, com: np.ndarray) -> np.ndarray:
     return np.sqrt(np.mean(along * along, axis=1))
 
 
-def _classify_window(pos: np.ndarray, vel: np.ndarray, sample_dt: float) -> tuple[np.ndarray, np.ndarray]:
-    """Codes and separation mid-range for one window; pos, vel [n, 2, time, 2] sampled every
-    sample_dt [T_F M_e]."""
+def window_features(pos: np.ndarray, vel: np.ndarray, sample_dt: float) -> dict[str, np.ndarray]:
+    """The features the rules read, per trajectory, for one window; pos, vel [n, 2, time, 2]
+    sampled every sample_dt [T_F M_e]. Lengths in 1/k_F; ``turn_rate`` in rad / (T_F M_e)."""
     rel = pos[:, 1] - pos[:, 0]
     d = np.linalg.norm(rel, axis=-1)
-    d_mean = d.mean(axis=1)
     com = 0.5 * (pos[:, 0] + pos[:, 1])
     com_vel = 0.5 * (vel[:, 0] + vel[:, 1])
-    com_speed = np.linalg.norm(com_vel, axis=-1).mean(axis=1)
-    drop_speed = 0.5 * (np.linalg.norm(vel[:, 0], axis=-1) + np.linalg.norm(vel[:, 1], axis=-1)).mean(axis=1)
     heading = com_vel / np.maximum(np.linalg.norm(com_vel, axis=-1, keepdims=True), 1e-300)
     axis = rel / np.maximum(d[..., None], 1e-300)
-    cos = np.abs(np.einsum("nti,nti->nt", heading, axis)).mean(axis=1)
-    straight = _line_deviation(com) < STRAIGHT_COM_FRACTION * d_mean
-    level = _lead(rel, com) < LEVEL_FRACTION * d_mean
-    turning = _turn_rate(com_vel) > CIRCULAR_TURN_RATE * sample_dt
+    drop_speed = 0.5 * (np.linalg.norm(vel[:, 0], axis=-1) + np.linalg.norm(vel[:, 1], axis=-1)).mean(axis=1)
+    return {
+        "d_first": d[:, 0], "d_last": d[:, -1], "d_max": d.max(axis=1), "d_min": d.min(axis=1),
+        "d_mean": d.mean(axis=1), "d_midrange": 0.5 * (d.max(axis=1) + d.min(axis=1)),
+        "com_speed_fraction": np.linalg.norm(com_vel, axis=-1).mean(axis=1) / np.maximum(drop_speed, 1e-300),
+        "cos": np.abs(np.einsum("nti,nti->nt", heading, axis)).mean(axis=1),
+        "com_line_deviation": _line_deviation(com),
+        "lead": _lead(rel, com),
+        "turn_rate": _turn_rate(com_vel) / sample_dt,
+    }
 
-    codes = np.full(len(d), Outcome.UNRESOLVED, dtype=np.int8)
-    growing = d[:, -1] > d[:, 0]
-    codes[(d[:, -1] > UNBOUND_SEPARATION) & growing] = Outcome.UNCORRELATED
-    bound = d.max(axis=1) < UNBOUND_SEPARATION
-    orbit = bound & (com_speed < ORBIT_COM_FRACTION * drop_speed)
-    codes[orbit & (d_mean < ORBIT_SPLIT)] = Outcome.ORBIT_SMALL
-    codes[orbit & (d_mean >= ORBIT_SPLIT)] = Outcome.ORBIT_LARGE
+
+def _codes(f: dict[str, np.ndarray]) -> np.ndarray:
+    """Outcome codes from :func:`window_features` (the rules of the module docstring)."""
+    codes = np.full(len(f["d_mean"]), Outcome.UNRESOLVED, dtype=np.int8)
+    growing = f["d_last"] > f["d_first"]
+    codes[(f["d_last"] > UNBOUND_SEPARATION) & growing] = Outcome.UNCORRELATED
+    bound = f["d_max"] < UNBOUND_SEPARATION
+    orbit = bound & (f["com_speed_fraction"] < ORBIT_COM_FRACTION)
+    codes[orbit & (f["d_mean"] < ORBIT_SPLIT)] = Outcome.ORBIT_SMALL
+    codes[orbit & (f["d_mean"] >= ORBIT_SPLIT)] = Outcome.ORBIT_LARGE
     moving = bound & ~orbit
-    side = moving & (cos < SIDE_BY_SIDE_COS)
-    symmetric = straight & level
+    side = moving & (f["cos"] < SIDE_BY_SIDE_COS)
+    symmetric = (f["com_line_deviation"] < STRAIGHT_COM_FRACTION * f["d_mean"]) & (
+        f["lead"] < LEVEL_FRACTION * f["d_mean"])
     codes[side & symmetric] = Outcome.PROMENADE_SYMMETRIC
     codes[side & ~symmetric] = Outcome.PROMENADE_ASYMMETRIC
-    in_line = moving & (cos > IN_LINE_COS)
+    in_line = moving & (f["cos"] > IN_LINE_COS)
+    turning = f["turn_rate"] > CIRCULAR_TURN_RATE
     codes[in_line & turning] = Outcome.CHASE_CIRCULAR
     codes[in_line & ~turning] = Outcome.CHASE_STRAIGHT
-    return codes, 0.5 * (d.max(axis=1) + d.min(axis=1))
+    return codes
+
+
+def _classify_window(pos: np.ndarray, vel: np.ndarray, sample_dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """Codes and separation mid-range for one window; pos, vel [n, 2, time, 2]."""
+    f = window_features(pos, vel, sample_dt)
+    return _codes(f), f["d_midrange"]
+
+
+def explain(pos, vel, *, sample_dt: float) -> list[dict]:
+    """Why each pair got its label: the features and labels of the whole window and of its two
+    halves, and the drift of the separation's mid-range (the settle test). One dict per pair."""
+    pos = np.asarray(pos, dtype=float)
+    vel = np.asarray(vel, dtype=float)
+    half = pos.shape[2] // 2
+    parts = {"window": (pos, vel), "first_half": (pos[:, :, :half], vel[:, :, :half]),
+             "second_half": (pos[:, :, half:], vel[:, :, half:])}
+    out = [{} for _ in range(len(pos))]
+    for name, (p, v) in parts.items():
+        f = window_features(p, v, sample_dt)
+        codes = _codes(f)
+        for k in range(len(pos)):
+            out[k][name] = {"label": Outcome(codes[k]).label, **{key: float(val[k]) for key, val in f.items()}}
+    for k in range(len(pos)):
+        mids = out[k]["first_half"]["d_midrange"], out[k]["second_half"]["d_midrange"]
+        out[k]["drift"] = abs(mids[1] - mids[0]) / max(out[k]["window"]["d_mean"], 1e-300)
+    return out
 
 
 def classify(pos, vel, *, sample_dt: float, status=None) -> dict[str, np.ndarray]:

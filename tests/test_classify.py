@@ -166,3 +166,15 @@ def test_classify_needs_a_positive_sample_step():
     pos, vel = orbit(5.0)
     with pytest.raises(ValueError, match="sample_dt"):
         _classify(pos, vel, sample_dt=0.0)
+
+
+def test_explain_reports_the_features_behind_a_label():
+    from hom.classify import SETTLE_DRIFT, explain
+
+    pos, vel = chase_wide_circle(60.0 * V / 0.94)
+    why = explain(pos, vel, sample_dt=DT)[0]
+    assert why["window"]["label"] == why["first_half"]["label"] == "chase_circular"
+    assert why["window"]["turn_rate"] == pytest.approx(0.94 / 60.0, rel=0.02)
+    assert why["drift"] < SETTLE_DRIFT
+    pos, vel = spiralling_in()
+    assert explain(pos, vel, sample_dt=DT)[0]["drift"] > SETTLE_DRIFT
