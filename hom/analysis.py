@@ -415,6 +415,16 @@ def choose_constants(rows: list[dict]) -> dict:
     return {"a_A": chosen, "totals": {f"{a:.4f}": t for a, t in table.items()}, "points": per_point}
 
 
+def runner_up(rows: list[dict], letter: str, chosen: dict) -> dict | None:
+    """The best candidate at a paper point other than the chosen one (by total, class score,
+    family score), or None."""
+    others = [r for r in rows if r["paper_point"] == letter
+              and not (abs(r["a_A"] - chosen["a_A"]) < 1e-9 and abs(r["drag"] - chosen["drag"]) < 1e-9)]
+    if not others:
+        return None
+    return sorted(others, key=lambda r: (-r["total"], -r["class_score"], -r["family_score"], r["drag"]))[0]
+
+
 def fine_grid(values: list[float], chosen: float) -> list[float]:
     """The pre-registered second pass: the coarse pass's chosen a_A and its two grid neighbours."""
     values = sorted(values)

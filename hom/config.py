@@ -66,7 +66,8 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "history": Key(_NUM, 20.0, "T_F M_e", "[1, 100]", "memory window of the history sum", 1.0, 100.0),
         "tiers": Key(str, "auto", "", "auto, brute", "history quadrature (auto: tiered to tol)",
                      choices=("auto", "brute")),
-        "tol": Key(_NUM, 2e-7, "", "[1e-14, 1e-2]", "target relative force error of auto tiers", 1e-14, 1e-2),
+        "tol": Key(_NUM, 1e-4, "", "[1e-14, 1e-2]", "target relative force error of auto tiers "
+                   "(1e-4: converged for the classes, see README)", 1e-14, 1e-2),
         "bessel": Key(str, "table", "", "table, exact", "Bessel functions in the history sum",
                       choices=("table", "exact")),
         "device": Key(str, "cpu", "", "cpu, cuda:N", "Warp device"),

@@ -49,16 +49,7 @@ def dip_figure(ds, *, ncols: int = 3, show_unresolved: bool = True):
         if k >= n:
             ax.axis("off")
             continue
-        pk = prob.isel(point=k)
-        unc = pk.sel(outcome_class="uncorrelated")
-        ax.errorbar(tau, unc.probability, yerr=unc.error, color="k", lw=2.5, capsize=2, label="uncorrelated")
-        for c, style in CLASS_STYLE.items():
-            if c == "unresolved" and not show_unresolved:
-                continue
-            pc = pk.sel(outcome_class=c)
-            if float(pc.probability.max()) <= 0:
-                continue
-            ax.errorbar(tau, pc.probability, yerr=pc.error, lw=1.3, capsize=1.5, label=PRETTY[c], **style)
+        _draw_dips(ax, prob.isel(point=k), tau, show_unresolved=show_unresolved)
         name = str(ds.point_name.values[k])
         ax.set_title(f"({chr(ord('a') + k)}) {name}: d̂={float(ds.d_hat[k]):.2f}, Γ={float(ds.gamma_ratio[k]):.2f}, "
                      f"β={float(ds.beta[k]):.2f}", fontsize=9)
@@ -81,6 +72,67 @@ def dip_figure(ds, *, ncols: int = 3, show_unresolved: bool = True):
     return fig
 
 
+def _draw_dips(ax, pk, tau, *, show_unresolved: bool = True):
+    """P(class | tau) of one point (probabilities() selected at that point) into ``ax``."""
+    unc = pk.sel(outcome_class="uncorrelated")
+    ax.errorbar(tau, unc.probability, yerr=unc.error, color="k", lw=2.5, capsize=2, label="uncorrelated")
+    for c, style in CLASS_STYLE.items():
+        if c == "unresolved" and not show_unresolved:
+            continue
+        pc = pk.sel(outcome_class=c)
+        if float(pc.probability.max()) <= 0:
+            continue
+        ax.errorbar(tau, pc.probability, yerr=pc.error, lw=1.3, capsize=1.5, label=PRETTY[c], **style)
+    ax.set_ylim(-0.05, 1.05)
+
+
+def calibration_score_figure(rows: list[dict], *, chosen: float | None = None):
+    """The calibration map: total score (class + dip, 0 ... 2) against a_A, one panel per paper
+    point, one line per drag C (rows from hom.analysis.calibration_table)."""
+    letters = sorted({r["paper_point"] for r in rows})
+    fig, axes = plt.subplots(2, int(math.ceil(len(letters) / 2)), figsize=(10.5, 5.2), sharex=True, sharey=True,
+                             squeeze=False)
+    for ax, letter in zip(axes.flat, letters):
+        for drag, color in ((0.17, "gold"), (0.33, "darkred")):
+            pts = sorted((r["a_A"], r["total"], r["class_score"]) for r in rows
+                         if r["paper_point"] == letter and abs(r["drag"] - drag) < 1e-9)
+            if pts:
+                a, tot, cls = np.array(pts).T
+                ax.plot(a, tot, "o-", color=color, label=f"C = {drag}: total")
+                ax.plot(a, cls, "x:", color=color, lw=0.8, label=f"C = {drag}: classes only")
+        if chosen is not None:
+            ax.axvline(chosen, color="k", lw=0.8, ls="--")
+        ax.set_title(f"point {letter}", fontsize=9)
+        ax.set_ylim(-0.05, 2.05)
+    for ax in axes[-1]:
+        ax.set_xlabel("a_A")
+    for ax in axes[:, 0]:
+        ax.set_ylabel("score")
+    _shared_legend(fig, axes)
+    return fig
+
+
+def candidate_dips_figure(ds, pairs: dict):
+    """Small multiples: for each paper point, the chosen candidate's P(class | tau) beside the
+    runner-up's. pairs: {letter: (chosen point index, runner-up point index or None)} in ``ds``."""
+    prob = probabilities(ds)
+    tau = ds.tau.values
+    fig, axes = plt.subplots(len(pairs), 2, figsize=(8.4, 2.3 * len(pairs)), sharex=True, sharey=True,
+                             squeeze=False)
+    for row, (letter, (best, runner)) in enumerate(sorted(pairs.items())):
+        for col, (k, what) in enumerate(((best, "chosen"), (runner, "runner-up"))):
+            ax = axes[row, col]
+            if k is None:
+                ax.axis("off")
+                continue
+            _draw_dips(ax, prob.isel(point=k), tau)
+            ax.set_title(f"{letter} {what}: C = {float(ds.drag[k]):g}, a_A = {float(ds.a_A[k]):.3g}", fontsize=8)
+    for ax in axes[-1]:
+        ax.set_xlabel("τ (λ_F)")
+    _shared_legend(fig, axes)
+    return fig
+
+
 def trajectory_figure(cases: dict, *, ncols: int = 4, d_hat: float | None = None):
     """One panel per class. cases: {class label: (x, y)} or {label: (x, y, d_hat)}, x and y
     [droplet, time] in 1/k_F; each panel gets the droplet diameter bar (its own d_hat or ``d_hat``)."""
@@ -98,6 +150,8 @@ def trajectory_figure(cases: dict, *, ncols: int = 4, d_hat: float | None = None
         for j, color in zip(range(x.shape[0]), ("tab:blue", "tab:orange")):
             ax.plot(x[j] / LAMBDA_F, y[j] / LAMBDA_F, color=color, lw=1.0)
             ax.plot(x[j, -1] / LAMBDA_F, y[j, -1] / LAMBDA_F, "o", color=color, ms=3)
+        if label.startswith("promenade") and x.shape[0] == 2:
+            _promenade_inset(ax, x, y)
         ax.set_aspect("equal", adjustable="datalim")
         ax.set_title(f"({chr(ord('a') + k)}) {PRETTY.get(label, label)}", fontsize=9)
         ax.set_xlabel("x (λ_F)")
@@ -106,6 +160,41 @@ def trajectory_figure(cases: dict, *, ncols: int = 4, d_hat: float | None = None
             _diameter_bar(ax, bar)
     fig.tight_layout()
     return fig
+
+
+def comoving_offsets(x, y, *, last: float = 0.3):
+    """Each droplet's offset from the centre of mass over the last fraction of a run, in the
+    frame of travel: (along, across) [droplet, time] in 1/k_F, 'along' on the net COM
+    displacement. Mirror-symmetric (symmetric) promenaders move only across; asymmetric ones
+    also along (they take turns to lead), or their COM wanders across its line."""
+    n = x.shape[1]
+    sl = slice(n - max(8, int(last * n)), n)
+    px, py = x[:, sl], y[:, sl]
+    cx, cy = px.mean(axis=0), py.mean(axis=0)
+    track = np.array([cx[-1] - cx[0], cy[-1] - cy[0]])
+    track = track / max(np.linalg.norm(track), 1e-300)
+    normal = np.array([-track[1], track[0]])
+    # the COM's own sideways wander about its straight line, added to the droplets' offsets
+    t = np.arange(len(cx))
+    fit_x, fit_y = np.polyval(np.polyfit(t, cx, 1), t), np.polyval(np.polyfit(t, cy, 1), t)
+    dx, dy = px - fit_x, py - fit_y
+    return dx * track[0] + dy * track[1], dx * normal[0] + dy * normal[1]
+
+
+def _promenade_inset(ax, x, y):
+    """The centre-of-mass path, and an inset of the droplets in the frame that travels with the
+    pair's straight line: vertical strokes for a symmetric promenade, loops for an asymmetric one."""
+    cx, cy = x.mean(axis=0) / LAMBDA_F, y.mean(axis=0) / LAMBDA_F
+    n = x.shape[1]
+    tail = slice(n - max(8, int(0.3 * n)), n)
+    ax.plot(cx[tail], cy[tail], color="k", lw=0.8, ls="--", label="centre of mass")
+    inset = ax.inset_axes([0.58, 0.04, 0.4, 0.4])
+    along, across = comoving_offsets(x, y)
+    for j, color in zip(range(2), ("tab:blue", "tab:orange")):
+        inset.plot(along[j] / LAMBDA_F, across[j] / LAMBDA_F, color=color, lw=0.8)
+    inset.set_aspect("equal", adjustable="datalim")
+    inset.set_title("frame of travel (λ_F)", fontsize=6)
+    inset.tick_params(labelsize=5)
 
 
 def bath_curves(*, drags=(0.17, 0.33), diameters_mm=(0.6, 0.7, 0.8, 0.9, 1.0), gammas=None, **bath_kwargs):
@@ -208,5 +297,80 @@ def wavefield_figure(x, y, h, positions=None, *, ax=None, title: str | None = No
     return fig
 
 
+def phase_figure(in_phase, out_of_phase, *, ncols: int = 3):
+    """P(uncorrelated | tau) per point, in phase (solid) against out of phase (dashed), with
+    the out-of-phase bound classes in the paper's colours. Points are matched by name."""
+    names = [str(n) for n in in_phase.point_name.values]
+    out_names = [str(n) for n in out_of_phase.point_name.values]
+    p_in, p_out = probabilities(in_phase), probabilities(out_of_phase)
+    n = len(names)
+    ncols = min(ncols, n)
+    nrows = int(math.ceil(n / ncols))
+    fig, axes = plt.subplots(nrows, ncols, figsize=(4.2 * ncols, 3.0 * nrows), squeeze=False, sharey=True)
+    tau = in_phase.tau.values
+    for k, ax in enumerate(axes.flat):
+        if k >= n:
+            ax.axis("off")
+            continue
+        a = p_in.isel(point=k).sel(outcome_class="uncorrelated")
+        ax.errorbar(tau, a.probability, yerr=a.error, color="k", lw=2.2, capsize=2, label="uncorrelated, in phase")
+        if names[k] in out_names:
+            po = p_out.isel(point=out_names.index(names[k]))
+            b = po.sel(outcome_class="uncorrelated")
+            ax.errorbar(out_of_phase.tau.values, b.probability, yerr=b.error, color="k", lw=1.6, ls="--", capsize=2,
+                        label="uncorrelated, out of phase")
+            for c, style in CLASS_STYLE.items():
+                pc = po.sel(outcome_class=c).probability
+                if float(pc.max()) > 0:
+                    ax.plot(out_of_phase.tau.values, pc, lw=1.0, alpha=0.8, label=f"{PRETTY[c]} (out of phase)", **style)
+        ax.set_title(f"{names[k]}: β = {float(in_phase.beta[k]):.2f}", fontsize=9)
+        ax.set_ylim(-0.05, 1.05)
+        ax.set_xlabel("τ (λ_F)")
+        if k % ncols == 0:
+            ax.set_ylabel("probability")
+    _shared_legend(fig, axes)
+    return fig
+
+
+def _shared_legend(fig, axes):
+    handles, labels = [], []
+    for ax in axes.flat:
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            if lab not in labels:
+                handles.append(h)
+                labels.append(lab)
+    fig.legend(handles, labels, loc="lower center", ncol=min(4, len(labels)), fontsize=7, frameon=False)
+    fig.tight_layout(rect=(0, 0.1, 1, 1))
+
+
+def angle_figure(ds, *, point: int = 0):
+    """Dips against the crossing angle (a sweep with an angle axis): left, each dip's tau
+    (marker area ~ depth, colour by the class that fills it most); right, its depth."""
+    from hom.analysis import dip_table
+
+    name = str(ds.point_name.values[point])
+    rows = [r for r in dip_table(ds) if r["point"] == name and r["depth"] > 0]
+    fig, (left, right) = plt.subplots(1, 2, figsize=(9.0, 3.6))
+    for r in rows:
+        cls = r["classes"][0] if r["classes"] else "unresolved"
+        color = CLASS_STYLE.get(cls, CLASS_STYLE["unresolved"])["color"]
+        left.scatter(r["angle"], r["tau"], s=200 * r["depth"], color=color, alpha=0.7, edgecolor="k", lw=0.5)
+        right.plot(r["angle"], r["depth"], "o", color=color)
+    for cls, style in CLASS_STYLE.items():
+        if any((r["classes"] or ["unresolved"])[0] == cls for r in rows):
+            left.scatter([], [], color=style["color"], label=PRETTY[cls])
+    left.set_xlabel("angle between the paths (degrees)")
+    left.set_ylabel("dip position τ (λ_F)")
+    left.set_title(f"point {name}: dips (area ~ depth, colour: main class)", fontsize=9)
+    left.legend(fontsize=7)
+    right.set_xlabel("angle between the paths (degrees)")
+    right.set_ylabel("dip depth")
+    right.set_ylim(0, 1.05)
+    right.set_title("depth of each dip", fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
 __all__ = ["dip_figure", "trajectory_figure", "bath_curves", "parameter_space_figure", "wavefield_figure",
-           "TAU_MAX_PAPER"]
+           "phase_figure", "angle_figure", "comoving_offsets", "calibration_score_figure",
+           "candidate_dips_figure", "TAU_MAX_PAPER"]

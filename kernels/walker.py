@@ -103,6 +103,15 @@ def gregory_weight(idx: int, n: int, far_end: int, corr: wp.array(dtype=wp.float
 
 
 @wp.func
+def source_sign(q: HistoryQuadrature, i: int, j: int) -> wp.float64:
+    """Sign with which droplet j's wave acts on droplet i (on a point that is no droplet: i < 0)."""
+    sign = q.phase[j]
+    if i >= 0:
+        sign = sign * q.phase[i]
+    return sign
+
+
+@wp.func
 def history_force(
     b: int,
     i: int,
@@ -129,8 +138,14 @@ def history_force(
     n_tiers = q.tier_stride.shape[0]
     dt = q.dt
     total = wp.vec2d(wp.float64(0.0), wp.float64(0.0))
-    for j in range(n_drop):
-        acc = wp.vec2d(wp.float64(0.0), wp.float64(0.0))
+    zero = wp.vec2d(wp.float64(0.0), wp.float64(0.0))
+    # sources two at a time: one pass over the lags serves both (weights, decay and ring slot
+    # are the same); each keeps its own sum, added in source order as one at a time would be
+    for j0 in range(0, n_drop, 2):
+        j1 = j0 + 1
+        pair = j1 < n_drop
+        acc0 = zero
+        acc1 = zero
         l_start = int(0)
         for k in range(n_tiers):
             m = q.tier_stride[k]
@@ -150,20 +165,24 @@ def history_force(
             for idx in range(n + 1):
                 lag = l_start + idx * m
                 w = h * gregory_weight(idx, n, far_end, q.corr) * decay
-                if lag == 0:
-                    if j != i:  # the self term vanishes at lag 0
-                        acc += w * wave_push(r - eval_pos[b, j], q.alpha_hat * q.inv_zeps[0], q, height)
+                a = q.alpha_hat * q.inv_zeps[lag]
+                if lag == 0:  # the newest points; a droplet's own vanishes
+                    if j0 != i:
+                        acc0 += w * wave_push(r - eval_pos[b, j0], a, q, height)
+                    if pair and j1 != i:
+                        acc1 += w * wave_push(r - eval_pos[b, j1], a, q, height)
                 else:
-                    acc += w * wave_push(r - hist[b, j, slot], q.alpha_hat * q.inv_zeps[lag], q, height)
+                    acc0 += w * wave_push(r - hist[b, j0, slot], a, q, height)
+                    if pair:
+                        acc1 += w * wave_push(r - hist[b, j1, slot], a, q, height)
                 decay *= step_decay
                 slot -= m
                 if slot < 0:
                     slot += cap
             l_start = l_start + n * m
-        sign = q.phase[j]
-        if i >= 0:
-            sign = sign * q.phase[i]
-        total += sign * acc
+        total += source_sign(q, i, j0) * acc0
+        if pair:
+            total += source_sign(q, i, j1) * acc1
     return total
 
 

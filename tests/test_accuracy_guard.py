@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from hom.engine import Ensemble, Numerics
+from hom.engine import DEFAULT_TOL, Ensemble, Numerics
 from hom.launch import hom_launch
 from hom.params import PAPER_POINTS, from_bath
 
@@ -25,9 +25,13 @@ def _max_relative_force_error(params, pos, vel, *, checks, every, candidates, dt
     return worst, min_sep
 
 
+#: The tiered sum keeps its force error within this multiple of its tolerance (error model margin).
+GUARD = 5.0
+
+
 @pytest.mark.parametrize("dt", [1 / 16, 1 / 64])
 @pytest.mark.parametrize("point", ["C", "D", "F"])
-def test_default_quadrature_within_1e6_of_brute_force_through_encounters(point, dt):
+def test_tiered_quadrature_within_its_tolerance_of_brute_force_through_encounters(point, dt):
     bp = from_bath(**PAPER_POINTS[point], drag=0.17)
     p = bp.params
     taus = np.linspace(0.0, 18.0, 6)
@@ -38,12 +42,14 @@ def test_default_quadrature_within_1e6_of_brute_force_through_encounters(point, 
         vel.append(b)
     pos, vel = np.concatenate(pos), np.concatenate(vel)
     default = Numerics(dt=dt)
+    tight = Numerics(dt=dt, tol=2e-7)
     worst, min_sep = _max_relative_force_error(p, pos, vel, checks=8, every=3.0, dt=dt,
-                                               candidates=[default, Numerics(dt=dt, bessel="exact")])
+                                               candidates=[default, tight, Numerics(dt=dt, tol=2e-7, bessel="exact")])
     assert min_sep < 8.0  # the droplets did meet
     print(point, dt, worst)
-    assert worst[default] <= 1e-6, worst
-    assert worst[Numerics(dt=dt, bessel="exact")] <= 1e-6, worst
+    assert worst[default] <= GUARD * DEFAULT_TOL, worst
+    assert worst[tight] <= GUARD * 2e-7, worst
+    assert worst[Numerics(dt=dt, tol=2e-7, bessel="exact")] <= GUARD * 2e-7, worst
 
 
 def test_bessel_table_alone_is_far_more_accurate():
@@ -55,7 +61,7 @@ def test_bessel_table_alone_is_far_more_accurate():
     assert max(worst.values()) <= 1e-8
 
 
-def test_default_quadrature_within_1e6_in_bound_states():
+def test_tiered_quadrature_within_its_tolerance_in_bound_states():
     # late-time bound pairs of the paper preset (data/paper.nc): a large orbit at C, symmetric
     # promenaders at F, a circular chaser at D; run with the brute-force sum, then compared
     from hom.config import load_preset
@@ -66,15 +72,16 @@ def test_default_quadrature_within_1e6_in_bound_states():
     for point, tau, realisation in ((2, 13, 0), (5, 0, 0), (3, 8, 5)):
         p = point_params(cfg, point)
         pos, vel, _ = chunk_launch(cfg, Chunk(point, tau, realisation, realisation + 1))
-        worst = 0.0
+        worst = {}
         ens = Ensemble(p, pos, vel, numerics=Numerics(dt=dt, tiers="brute", bessel="exact", history=21.0))
         ens.advance(int(round(200.0 / dt)))
         for _ in range(3):
             ens.advance(int(round(10.0 / dt)))
             ref = ens.force(Numerics(dt=dt, tiers="brute", bessel="exact"))
-            err = np.linalg.norm(ens.force(Numerics(dt=dt)) - ref, axis=-1) / np.linalg.norm(ref, axis=-1)
-            worst = max(worst, float(err.max()))
+            for tol in (DEFAULT_TOL, 2e-7):
+                err = np.linalg.norm(ens.force(Numerics(dt=dt, tol=tol)) - ref, axis=-1) / np.linalg.norm(ref, axis=-1)
+                worst[tol] = max(worst.get(tol, 0.0), float(err.max()))
             r, _, _ = ens.state()
             assert np.linalg.norm(r[0, 0] - r[0, 1]) < 30.0  # still bound
         print(point, worst)
-        assert worst <= 1e-6, (point, worst)
+        assert all(w <= GUARD * tol for tol, w in worst.items()), (point, worst)

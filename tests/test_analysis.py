@@ -74,3 +74,21 @@ def test_agreement_score():
     s = agreement_score(["orbit_large", "chase_circular"], "C")
     assert s["class_score"] == pytest.approx(1 / 3) and s["family_score"] == pytest.approx(0.5)
     assert agreement_score([], "A") == {"class_score": 0.0, "family_score": 0.0}
+
+
+def test_comoving_offsets_separate_the_promenading_modes():
+    from hom.plots import comoving_offsets
+
+    t = np.linspace(0, 60, 241)
+    lf = 2 * np.pi
+    s = 0.2 * lf * np.sin(0.9 * t)
+    sym_x = np.stack([t, t])
+    sym_y = np.stack([0.3 * lf + s, -0.3 * lf - s])
+    along, across = comoving_offsets(sym_x, sym_y, last=1.0)
+    assert np.max(np.abs(along)) < 1e-9
+    assert np.ptp(across[0]) == pytest.approx(2 * 0.2 * lf, rel=0.05)
+    lead_x = np.stack([t + s, t - s])
+    lead_y = np.stack([np.full_like(t, 0.3 * lf), np.full_like(t, -0.3 * lf)])
+    along, across = comoving_offsets(lead_x, lead_y, last=1.0)
+    assert np.ptp(along[0]) == pytest.approx(2 * 0.2 * lf, rel=0.05)
+    assert np.ptp(across[0]) < 1e-9

@@ -34,6 +34,8 @@ def small_data(tmp_path_factory):
         "paper": two_points,
         "calibration": {**base, "points": cal_points},
         "splitter": {**base, "splitter": {"enabled": True, "halfwidth": 0.5}},
+        "out_of_phase": {**two_points, "launch": {**base.get("launch", {}), "phase": "out"}},
+        "angles": {**base, "launch": {**base.get("launch", {}), "angle_deg": [60.0, 90.0]}},
         "parallel": {**{k: v for k, v in base.items() if k != "points"}, "experiment": "parallel",
                      "grid": {"kappa": [0.5, 1.0], "beta": [4.0]}, "tau": {"values": [0.0]}},
     }.items():
@@ -49,7 +51,9 @@ def _params_for(name: str, data: dict) -> dict:
         "trajectories": {"DATASETS": [data["paper"], data["calibration"]], "EVERY": 1.0, "WAVE_TIME": 4.0},
         "parameter_space": {"SWEEPS": [data["paper"]], "PARALLEL": data["parallel"]},
         "beam_splitter": {"WITHOUT": data["paper"], "WITH": data["splitter"], "POINT": "C"},
-        "calibration": {"DATASET": data["calibration"]},
+        "calibration": {"DATASET": data["calibration"], "FINE": data["calibration"]},
+        "beyond": {"IN_PHASE": data["paper"], "OUT_OF_PHASE": data["out_of_phase"], "ANGLES": data["angles"],
+                   "GIF": None},
     }[name]
 
 
@@ -68,7 +72,8 @@ def test_notebook_runs_on_small_data(path, small_data):
 
 
 def test_every_notebook_has_a_test():
-    assert {p.stem for p in NOTEBOOKS} == {"dips", "trajectories", "parameter_space", "beam_splitter", "calibration"}
+    assert {p.stem for p in NOTEBOOKS} == {"dips", "trajectories", "parameter_space", "beam_splitter", "calibration",
+                                           "beyond"}
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])

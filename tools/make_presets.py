@@ -1,0 +1,115 @@
+"""Write the presets that use the calibrated constants (issue 9, item 3): paper, point_A ... point_F,
+quick, splitter, out_of_phase and angles (issue 12), and parameter_space / parallel.
+
+The constants come from the calibration's decision rule applied to the fine pass
+(``data/calibration_fine.nc``; hom.analysis.choose_constants): one a_A for all points, C per
+point, the growth-rate alpha. Run after the calibration:
+
+    python tools/make_presets.py data/calibration_fine.nc
+"""
+
+import math
+import pathlib
+import sys
+
+import numpy as np
+
+import hom.analysis as analysis
+from hom.params import PAPER_POINTS, from_bath
+
+PRESETS = pathlib.Path(__file__).resolve().parents[1] / "data" / "presets"
+TAU = ["[tau]", "start = 0.0", "stop = 2.864788975654116   # 18 / 2 pi lambda_F", "count = 19", ""]
+DIAMETERS = (0.6, 0.7, 0.8, 0.9, 1.0)
+TARGET_BETAS = (3.5, 7.0, 14.0)
+PARALLEL_KAPPA = np.round(np.linspace(0.2, 1.8, 20), 4).tolist()
+PARALLEL_BETA = np.round(np.linspace(2.5, 24.0, 20), 4).tolist()
+
+
+def point_block(name, letter, drag, a_A):
+    pt = PAPER_POINTS[letter]
+    return ["[[points]]", f'name = "{name}"', f"d_hat = {pt['d_hat']}", f"gamma_ratio = {pt['gamma_ratio']}",
+            f"drag = {drag}", f"a_A = {a_A!r}", 'alpha_model = "growth_rate"', ""]
+
+
+def run_block(realisations, chunk=30):
+    return ["[run]", f"realisations = {realisations}", "t_end = 250.0", "", "[output]", f"chunk_size = {chunk}", ""]
+
+
+def write(name, lines):
+    (PRESETS / f"{name}.toml").write_text("\n".join(lines))
+    print(f"wrote data/presets/{name}.toml")
+
+
+def gamma_for_beta(diameter, drag, beta, a_A):
+    """beta ~ (1 - Gamma)^-2 along a bath curve, so Gamma for a target beta is closed form."""
+    g0 = 0.8
+    b0 = from_bath(diameter_mm=diameter, gamma_ratio=g0, drag=drag, a_A=a_A).params.beta
+    return 1.0 - (1.0 - g0) * math.sqrt(b0 / beta)
+
+
+def main(path):
+    choice = analysis.choose_constants(analysis.calibration_table(analysis.open_sweep(path)))
+    a_A = float(choice["a_A"])
+    drags = {letter: p["drag"] for letter, p in choice["points"].items()}
+    why = (f"# Constants from the calibration (data/calibration.nc coarse pass, {pathlib.Path(path).name} fine pass;\n"
+           f"# hom.analysis.choose_constants; README \"The calibration\"): a_A = {a_A:g} and the growth-rate\n"
+           f"# alpha for all points, C per point.")
+    body = []
+    for letter in sorted(drags):
+        p = choice["points"][letter]
+        body += [f"# {letter}: C = {drags[letter]} (score {p['total']:.2f}: classes {', '.join(p['classes_seen']) or 'none'};"
+                 f" dips {p['dip_taus']})"]
+        body += point_block(letter, letter, drags[letter], a_A)
+    write("paper", ["# The paper's dip figure: points A-F, tau from 0 to 18/2pi lambda_F in 19 steps, 90 realisations,",
+                    "# t = 250 (docs/model.md sections 5 and 7).", why,
+                    'title = "hom: the paper\'s dip figure, points A-F"', "seed = 1", "", *body, *TAU, *run_block(90)])
+    write("out_of_phase", ["# The paper preset with the droplets bouncing out of phase (half a Faraday period apart;",
+                           "# docs/model.md section 5.5): the partner's wave enters each force with the opposite sign.",
+                           why, 'title = "hom: points A-F, out of phase"', "seed = 1", "", *body, *TAU,
+                           "[launch]", 'phase = "out"', "", *run_block(90)])
+    for letter in sorted(drags):
+        pt = PAPER_POINTS[letter]
+        write(f"point_{letter}", [f"# The paper's point {letter}: d_hat = {pt['d_hat']}, Gamma = {pt['gamma_ratio']}.", why,
+                                  f'title = "hom: paper point {letter}"', "seed = 1", "",
+                                  *point_block(letter, letter, drags[letter], a_A), *TAU, *run_block(90)])
+    write("quick", ["# The main job on small defaults: point C, where the paper finds two orbiting dips, over the",
+                    "# paper's tau range with 48 realisations per tau.", why, 'title = "hom: quick look at point C"',
+                    "seed = 1", "", *point_block("C", "C", drags["C"], a_A), *TAU, *run_block(48, 24)])
+    write("splitter", ["# The ad hoc beam splitter (paper, Conclusions; docs/model.md section 5.4) at point C: on entering",
+                       "# the strip |x| < 0.5 lambda_F, each droplet independently (probability 1/2) has the x-component",
+                       "# of its velocity and its whole stored path mirrored about the vertical line through it.",
+                       "# Compare with the same sweep without the splitter (data/paper.nc, point C).", why,
+                       'title = "hom: point C with the ad hoc beam splitter"', "seed = 1", "",
+                       *point_block("C", "C", drags["C"], a_A), *TAU, *run_block(90),
+                       "[splitter]", "enabled = true", "halfwidth = 0.5", ""])
+    write("angles", ["# Point C with the crossing angle as a sweep axis: 60 to 150 degrees in 15-degree steps",
+                     "# (the paper fixes 90 and notes that the dynamics are sensitive to it).", why,
+                     'title = "hom: point C against the crossing angle"', "seed = 1", "",
+                     *point_block("C", "C", drags["C"], a_A), *TAU,
+                     "[launch]", "angle_deg = [60.0, 75.0, 90.0, 105.0, 120.0, 135.0, 150.0]", "", *run_block(30)])
+    lines = ["# Points along the paper's bath curves for its parameter-space figure (beta-kappa plane):",
+             f"# C in {{0.17, 0.33}}, d = 0.6 ... 1.0 mm, at the Gamma where beta = {', '.join(f'{b:g}' for b in TARGET_BETAS)}.",
+             why, "# 30 realisations per tau (a 20 % marker is 6 runs).",
+             'title = "hom: parameter space along the bath curves"', "seed = 3", ""]
+    for drag in (0.17, 0.33):
+        for d in DIAMETERS:
+            for beta in TARGET_BETAS:
+                g = gamma_for_beta(d, drag, beta, a_A)
+                if not 0.0 < g < 0.99:
+                    continue
+                lines += ["[[points]]", f'name = "C={drag} d={d} beta={beta:g}"', f"diameter_mm = {d}",
+                          f"gamma_ratio = {g:.6f}", f"drag = {drag}", f"a_A = {a_A!r}", ""]
+    write("parameter_space", lines + TAU + run_block(30))
+    write("parallel", ["# Parallel-walker experiment (the grey region of the paper's beta-kappa figure): two walkers",
+                       "# start side by side, 1.2 lambda_F apart, walking in parallel at the free speed, with",
+                       "# alpha_hat = 0 (as in Valani & Slim). A (kappa, beta) 'unbinds' when the pair ends uncorrelated.",
+                       "# A 20 x 20 grid, so that the boundary can be drawn as a contour.",
+                       'title = "hom: parallel walkers on a kappa x beta grid, alpha_hat = 0"', "seed = 1",
+                       'experiment = "parallel"', "", "[grid]", f"kappa = {PARALLEL_KAPPA}", f"beta = {PARALLEL_BETA}",
+                       "alpha_hat = 0.0", "memory = 6.0", "d_hat_jitter = 0.19", "", "[tau]", "values = [0.0]", "",
+                       "[launch]", "separation = 1.2", "", "[run]", "realisations = 4", "t_end = 250.0", "",
+                       "[output]", "chunk_size = 4", ""])
+
+
+if __name__ == "__main__":
+    main(sys.argv[1] if len(sys.argv) > 1 else "data/calibration_fine.nc")
