@@ -293,6 +293,36 @@ DIP_TOLERANCE = 0.3
 SCORE_DIP_DEPTH = MARKER_THRESHOLD
 
 
+#: The paper's trajectory figure (its Fig. 3): eight named cases (point, tau [lambda_F], class).
+#: They are held out of the calibration score and checked afterwards (:func:`held_out_table`).
+PAPER_HELD_OUT = [
+    ("B", 2.71, "uncorrelated"), ("B", 1.51, "uncorrelated"), ("F", 0.40, "promenade_symmetric"),
+    ("E", 0.16, "promenade_asymmetric"), ("C", 0.95, "orbit_small"), ("C", 1.99, "orbit_large"),
+    ("F", 2.71, "chase_circular"), ("D", 1.25, "chase_straight"),
+]
+
+
+def held_out_table(ds: xr.Dataset) -> list[dict]:
+    """For each of the paper's named trajectory cases: the nearest tau of the sweep, how often
+    that class occurs there, and the most frequent class there."""
+    prob = probabilities(ds)
+    names = [str(n) for n in ds.point_name.values]
+    rows = []
+    for letter, tau, cls in PAPER_HELD_OUT:
+        if letter not in names:
+            continue
+        k = names.index(letter)
+        t = int(np.argmin(np.abs(ds.tau.values - tau)))
+        pk = prob.isel(point=k, tau=t)
+        counts = pk["count"].values
+        top = CLASSES[int(np.argmax(counts))]
+        rows.append({"point": letter, "paper_tau": tau, "grid_tau": float(ds.tau.values[t]), "paper_class": cls,
+                     "count": int(pk["count"].sel(outcome_class=cls)), "n": int(pk["n"]),
+                     "probability": float(pk.probability.sel(outcome_class=cls)), "appears": bool(pk["count"].sel(outcome_class=cls) > 0),
+                     "most_frequent": top})
+    return rows
+
+
 def _jaccard(a: set, b: set) -> float:
     return 1.0 if not a and not b else len(a & b) / len(a | b)
 

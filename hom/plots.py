@@ -223,12 +223,24 @@ def _edges(centres: np.ndarray) -> np.ndarray:
     return np.concatenate([[2 * c[0] - mid[0]], mid, [2 * c[-1] - mid[-1]]])
 
 
+def unbinding_grid(parallel):
+    """(kappa values, beta values, fraction [beta, kappa] of initially parallel walkers that end
+    uncorrelated) from a parallel-experiment dataset on a kappa x beta grid."""
+    prob = probabilities(parallel).probability.sel(outcome_class="uncorrelated").isel(tau=0).values
+    kap, bet = parallel.kappa.values, parallel.beta.values
+    ks, bs = np.unique(kap), np.unique(bet)
+    grid = np.full((len(bs), len(ks)), np.nan)
+    for p, k, b in zip(prob, kap, bet):
+        grid[np.searchsorted(bs, b), np.searchsorted(ks, k)] = float(p)
+    return ks, bs, grid
+
+
 def parameter_space_figure(curves: dict, *, sweeps=(), parallel=None, ax=None):
     """The beta-kappa plane: bath curves, beta = 2 and 3, class markers, unbinding region.
 
     sweeps: datasets whose points get the paper's markers (classes_seen); parallel: a parallel
-    experiment dataset; points where a majority of initially parallel walkers end uncorrelated
-    are shaded grey.
+    experiment dataset; where a majority of initially parallel walkers end uncorrelated is
+    shaded grey, bounded by the contour of that fraction at 1/2 on the (kappa, beta) grid.
     """
     if ax is None:
         fig, ax = plt.subplots(figsize=(6.5, 4.8))
@@ -239,13 +251,14 @@ def parameter_space_figure(curves: dict, *, sweeps=(), parallel=None, ax=None):
     if parallel is not None:
         prob = probabilities(parallel).probability.sel(outcome_class="uncorrelated").isel(tau=0).values
         kap, bet = parallel.kappa.values, parallel.beta.values
-        ks, bs = np.unique(kap), np.unique(bet)
-        grid = np.full((len(bs), len(ks)), np.nan)
-        for p, k, b in zip(prob, kap, bet):
-            grid[np.searchsorted(bs, b), np.searchsorted(ks, k)] = float(p > 0.5)
-        ax.pcolormesh(_edges(ks), _edges(bs), np.ma.masked_where(~(grid > 0), grid), cmap="Greys", vmin=0,
-                      vmax=4, shading="flat", zorder=0)
-        ax.plot([], [], "s", color="0.8", ms=10, label="parallel walkers unbind (α̂ = 0)")
+        ks, bs, grid = unbinding_grid(parallel)
+        if len(ks) >= 3 and len(bs) >= 3:  # the boundary as a contour of the unbinding fraction
+            ax.contourf(ks, bs, grid, levels=[0.5, 1.01], colors=["0.82"], zorder=0)
+            ax.contour(ks, bs, grid, levels=[0.5], colors=["0.6"], linewidths=0.8, zorder=0)
+        else:  # too few grid lines for a contour: the cells themselves
+            ax.pcolormesh(_edges(ks), _edges(bs), np.ma.masked_where(~(grid > 0.5), grid), cmap="Greys", vmin=0,
+                          vmax=4, shading="flat", zorder=0)
+        ax.plot([], [], "s", color="0.82", ms=10, label="parallel walkers unbind (α̂ = 0)")
     for (c, d), (k, b, _) in curves.items():
         ax.plot(k, b, color=colors.get(c, "k"), ls=styles.get(d, "-"), lw=2.2 if d == 1.0 else 1.1,
                 label=f"C = {c}, d = {d} mm")

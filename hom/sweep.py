@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import datetime as _dt
+import functools
 import hashlib
 import json
 import math
@@ -286,9 +287,11 @@ def _atomic_write_text(path: Path, text: str) -> None:
     os.replace(tmp, path)
 
 
+@functools.lru_cache(maxsize=1)
 def git_commit() -> str:
     """The source tree's commit, with "+dirty" when it has uncommitted changes ("unknown" outside
-    a git checkout). Taken when a sweep starts: the code that computed it."""
+    a git checkout). Read once per process, at the first sweep: the code that process runs (a
+    later commit in the same tree does not change the code already loaded)."""
     root = Path(__file__).resolve().parents[1]
     try:
         out = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True, timeout=5)

@@ -10,7 +10,7 @@ from hom.params import PAPER_POINTS, from_bath
 def _max_relative_force_error(params, pos, vel, *, checks, every, candidates, dt=1 / 64):
     # the stored history is the brute-force run's; each candidate sums the same history
     brute = Numerics(dt=dt, tiers="brute", bessel="exact")
-    ens = Ensemble(params, pos, vel, numerics=Numerics(dt=dt, tiers="brute", bessel="exact", history=brute.history + 1))
+    ens = Ensemble(params, pos, vel, numerics=Numerics(dt=dt, tiers="brute", bessel="exact", history=brute.history + 3))
     worst = {c: 0.0 for c in candidates}
     min_sep = np.inf
     for _ in range(checks):
@@ -63,17 +63,17 @@ def test_bessel_table_alone_is_far_more_accurate():
 
 def test_tiered_quadrature_within_its_tolerance_in_bound_states():
     # late-time bound pairs of the paper preset (data/paper.nc): a large orbit at C, symmetric
-    # promenaders at F, a circular chaser at D; run with the brute-force sum, then compared
+    # promenaders at F, a circular chaser at F; run with the brute-force sum, then compared
     from hom.config import load_preset
     from hom.sweep import Chunk, chunk_launch, point_params
 
     cfg = load_preset("paper")
     dt = cfg.section("run")["dt"]
-    for point, tau, realisation in ((2, 13, 0), (5, 0, 0), (3, 8, 5)):
+    for point, tau, realisation in ((2, 7, 34), (5, 0, 0), (5, 9, 42)):
         p = point_params(cfg, point)
         pos, vel, _ = chunk_launch(cfg, Chunk(point, tau, realisation, realisation + 1))
         worst = {}
-        ens = Ensemble(p, pos, vel, numerics=Numerics(dt=dt, tiers="brute", bessel="exact", history=21.0))
+        ens = Ensemble(p, pos, vel, numerics=Numerics(dt=dt, tiers="brute", bessel="exact", history=23.0))
         ens.advance(int(round(200.0 / dt)))
         for _ in range(3):
             ens.advance(int(round(10.0 / dt)))

@@ -92,3 +92,48 @@ def test_comoving_offsets_separate_the_promenading_modes():
     along, across = comoving_offsets(lead_x, lead_y, last=1.0)
     assert np.ptp(along[0]) == pytest.approx(2 * 0.2 * lf, rel=0.05)
     assert np.ptp(across[0]) < 1e-9
+
+
+def test_dip_score_matches_stated_positions():
+    from hom.analysis import agreement_score, dip_score
+
+    assert dip_score([1.0, 2.2], "C") == 1.0
+    assert dip_score([0.95, 2.55], "C") == pytest.approx(2 * 1 / 4)  # 2.55 is 0.35 from 2.2
+    assert dip_score([], "C") == 0.0
+    assert dip_score([0.0, 0.9, 2.0], "A") == pytest.approx(2 * 1 / 4)  # one of three within 0 < tau <~ 1
+    assert dip_score([0.3, 2.1], "E") == 1.0  # positions unstated: two dips match two
+    assert dip_score([0.3], "F") == pytest.approx(2 / 3)
+    s = agreement_score(["orbit_small", "orbit_large"], "C", [1.1, 2.2])
+    assert s["total"] == pytest.approx(2.0) and s["dip_score"] == 1.0
+
+
+def test_decision_rule_one_a_A_for_all_points_and_C_per_point():
+    from hom.analysis import choose_constants, fine_grid
+
+    def row(letter, a_A, drag, total, cls=0.5):
+        return {"paper_point": letter, "a_A": a_A, "drag": drag, "total": total, "class_score": cls,
+                "family_score": cls, "dip_score": total - cls, "classes_seen": [], "dip_taus": [], "beta": 4.0}
+
+    rows = [row("A", 1.0, 0.17, 2.0), row("A", 1.7, 0.33, 1.5), row("A", 1.7, 0.17, 0.2),
+            row("B", 1.0, 0.17, 0.0), row("B", 1.7, 0.17, 1.8), row("B", 1.7, 0.33, 1.9)]
+    c = choose_constants(rows)
+    assert c["a_A"] == 1.7  # 1.5 + 1.9 beats 2.0 + 0.0
+    assert c["points"]["A"]["drag"] == 0.33 and c["points"]["B"]["drag"] == 0.33
+    assert c["points"]["A"]["own_best_a_A"] == 1.0  # A alone would prefer another a_A
+    assert fine_grid([1.0, 1.55, 1.7, 1.85, 3.0], 1.7) == [1.55, 1.7, 1.85]
+    assert fine_grid([1.0, 1.55, 1.7], 1.0) == [1.0, 1.55]
+
+
+def test_held_out_cases_are_looked_up_at_the_nearest_tau():
+    from hom.analysis import held_out_table
+
+    codes = np.zeros((1, 19, 10), dtype=np.int8)
+    tau = np.linspace(0, 18 / (2 * np.pi), 19)
+    k = int(np.argmin(np.abs(tau - 0.95)))
+    codes[0, k, :4] = Outcome.ORBIT_SMALL
+    ds = _synthetic_sweep(codes).assign_coords(point_name=("point", ["C"]))
+    rows = {(r["paper_tau"], r["paper_class"]): r for r in held_out_table(ds)}
+    small = rows[(0.95, "orbit_small")]
+    assert small["count"] == 4 and small["appears"] and small["most_frequent"] == "uncorrelated"
+    assert small["grid_tau"] == pytest.approx(tau[k])
+    assert not rows[(1.99, "orbit_large")]["appears"]

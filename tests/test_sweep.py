@@ -256,11 +256,11 @@ def test_paper_presets_have_beta_at_least_3():
 
 
 def test_classifier_on_bound_states_found_by_the_engine():
-    # point C (data/convergence): small orbits near tau = 0.8 lambda_F,
-    # large orbits near tau = 2.07 lambda_F
+    # point C (data/paper.nc): small orbits near tau = 0.95 lambda_F (the paper: d ~ 0.8),
+    # large orbits near tau = 2.23 lambda_F (the paper: d ~ 1.8)
     from hom.classify import Outcome
 
-    cfg = load_preset("quick").with_overrides(tau={"values": [0.7958, 2.0690]}, run={"realisations": 3},
+    cfg = load_preset("quick").with_overrides(tau={"values": [0.9549, 2.2282]}, run={"realisations": 3},
                                               output={"chunk_size": 3})
     large = sweep.run_chunk(cfg.to_json(), sweep.Chunk(0, 1, 0, 3))
     assert set(large["outcome"].tolist()) == {Outcome.ORBIT_LARGE}
@@ -269,14 +269,15 @@ def test_classifier_on_bound_states_found_by_the_engine():
     small = sweep.run_chunk(cfg.to_json(), sweep.Chunk(0, 0, 0, 3))
     orbits = small["outcome"] == Outcome.ORBIT_SMALL
     assert orbits.any()
-    np.testing.assert_allclose(small["mean_separation"][orbits] / (2 * np.pi), 0.75, atol=0.05)
+    np.testing.assert_allclose(small["mean_separation"][orbits] / (2 * np.pi), 0.8, atol=0.05)
 
 
 @pytest.mark.parametrize(
     "point, tau, realisation, expected, paper_distances",
     [
-        (3, 8, 5, "chase_circular", (1.3, 2.0)),  # paper: circular chasers at d ~ 1.3 or 2 lambda_F
-        (3, 9, 0, "chase_straight", (3.0, 4.0)),  # paper: straight chasers at d ~ 3 or 4
+        (5, 9, 42, "chase_circular", (1.3, 2.0)),  # paper: circular chasers at d ~ 1.3 or 2 lambda_F
+        (5, 10, 36, "chase_straight", (3.0, 4.0)),  # paper: straight chasers at d ~ 3 or 4
+        (3, 14, 67, "chase_straight", (3.0, 4.0)),
         (0, 0, 0, "promenade_asymmetric", None),
         (5, 0, 0, "promenade_symmetric", None),
     ],
