@@ -307,7 +307,7 @@ PAPER_POINTS: dict[str, dict[str, float]] = {
 }
 
 
-def paper_table(drags=(0.17, 0.33), a_As=(1.0, math.sqrt(2.0))) -> list[dict]:
+def paper_table(drags=(0.17, 0.33), a_As=(math.sqrt(2.0), 1.7)) -> list[dict]:
     """kappa, beta, alpha_hat, M_e and V at the paper's points for each (C, a_A)."""
     rows = []
     for name, point in PAPER_POINTS.items():

@@ -405,7 +405,7 @@ def assemble(cfg: SweepConfig, parts: PartStore, chunks: list[Chunk], *, command
 
     now = _dt.datetime.now(_dt.timezone.utc).replace(microsecond=0).isoformat()
     attrs = {
-        "Conventions": "CF-1.10",
+        "Conventions": "CF-1.8",
         "title": cfg.data["title"],
         "institution": "hom",
         "source": f"hom {__version__} (python -m hom.sweep), NVIDIA Warp {warp.config.version}",
@@ -426,6 +426,9 @@ def write_netcdf(ds: xr.Dataset, out: Path) -> None:
     """Compressed netCDF4, written to a temporary file beside ``out`` and renamed into place."""
     out = Path(out)
     encoding = {name: {"zlib": True, "complevel": 4} for name in ds.data_vars}
+    for name, var in ds.variables.items():  # text as fixed-width char arrays: any CF reader takes them
+        if var.dtype.kind in "OU":
+            encoding[name] = {"dtype": "S1"}
     fd, tmp = tempfile.mkstemp(dir=out.parent if str(out.parent) else ".", suffix=".nc.tmp")
     os.close(fd)
     try:
@@ -522,15 +525,24 @@ def _run_embedded(config_json, todo, parts, bar, *, threads, device):
             running[pool.submit(run_chunk, config_json, c, 1)] = c
             if len(running) == threads:
                 break
-        while running:
-            finished, _ = wait(running, return_when=FIRST_COMPLETED)
-            for fut in finished:
-                c = running.pop(fut)
-                parts.save(c, fut.result())
-                bar.update(c.size)
-                nxt = next(queue, None)
-                if nxt is not None:
-                    running[pool.submit(run_chunk, config_json, nxt, 1)] = nxt
+        try:
+            while running:
+                finished, _ = wait(running, return_when=FIRST_COMPLETED)
+                for fut in finished:
+                    c = running.pop(fut)
+                    parts.save(c, fut.result())
+                    bar.update(c.size)
+                    nxt = next(queue, None)
+                    if nxt is not None:
+                        running[pool.submit(run_chunk, config_json, nxt, 1)] = nxt
+        except BaseException:
+            # keep what the other threads finish: wait for the chunks in flight (no new ones)
+            for fut in list(running):
+                try:
+                    parts.save(running[fut], fut.result())
+                except BaseException:
+                    pass
+            raise
 
 
 def _run_dask(config_json, todo, parts, bar, *, workers, scheduler, device):

@@ -27,10 +27,15 @@ def test_free_walker_relaxes_to_V(alpha_hat):
     assert abs(v[0] - p.speed) / p.speed > 0.2
 
 
-def test_free_walker_at_V_stays_at_V_and_straight():
+@pytest.mark.parametrize("tol, bound", [(2e-7, 1e-6), (None, None)])
+def test_free_walker_at_V_stays_at_V_and_straight(tol, bound):
+    from hom.engine import DEFAULT_TOL
+
     p = ModelParams(kappa=0.9, beta=5.0, alpha_hat=0.002, memory=5.0)
-    ds = simulate(p, [[[1.0, 2.0]]], [[[0.0, p.speed]]], t_end=20.0, record_every=5.0)
-    assert np.max(np.abs(_speed(ds) - p.speed)) / p.speed <= 1e-6
+    kw = {} if tol is None else {"tol": tol}
+    ds = simulate(p, [[[1.0, 2.0]]], [[[0.0, p.speed]]], t_end=20.0, record_every=5.0, **kw)
+    # the speed settles where the summed force balances drag: off V by about the quadrature's error
+    assert np.max(np.abs(_speed(ds) - p.speed)) / p.speed <= (bound or DEFAULT_TOL)
     np.testing.assert_allclose(ds.x.values, 1.0, atol=1e-9)
 
 
@@ -138,7 +143,8 @@ def test_wavefield_of_a_steady_walker_matches_quadrature(point_c):
 
     p = point_c
     v = p.speed
-    ens = Ensemble(p, np.array([[[0.0, 0.0]]]), np.array([[[v, 0.0]]]), numerics=Numerics(dt=1 / 64, bessel="exact"))
+    ens = Ensemble(p, np.array([[[0.0, 0.0]]]), np.array([[[v, 0.0]]]),
+                   numerics=Numerics(dt=1 / 64, bessel="exact", tol=2e-7))
     xs, ys = np.array([-3.0, 0.0, 2.5]), np.array([0.0, 1.5])
     h = ens.wavefield(xs, ys)
     eps = 1 / p.memory

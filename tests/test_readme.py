@@ -16,3 +16,24 @@ def test_readme_starts_with_the_two_commands():
     assert "pytest" in second
     ci = (Path(__file__).resolve().parents[1] / ".ci" / "run").read_text()
     assert "python -m pytest" in ci
+
+
+def test_no_file_points_outside_the_project():
+    """The project is self-contained: its model document is docs/model.md (issue 10)."""
+    import subprocess
+
+    root = Path(__file__).resolve().parents[1]
+    files = subprocess.run(["git", "ls-files"], cwd=root, capture_output=True, text=True).stdout.split()
+    patterns = [".." + "/shared", "shared" + "/seed", "shared" + "/model.md"]  # not spelled out: this file is scanned too
+    offenders = []
+    for name in files:
+        path = root / name
+        if path.suffix in (".nc", ".png", ".gif", ".npz") or not path.is_file():
+            continue
+        text = path.read_text(errors="ignore")
+        if any(p in text for p in patterns):
+            offenders.append(name)
+    assert not offenders, offenders
+    assert (root / "docs" / "model.md").exists()
+    for section in ("## 1.", "## 2.", "## 3.", "### 5.3", "### 5.5", "## 6."):
+        assert section in (root / "docs" / "model.md").read_text()

@@ -94,7 +94,7 @@ def test_interrupt_then_resume_equals_uninterrupted(tiny_run, tmp_path, monkeypa
 
     monkeypatch.setattr(sweep, "run_chunk", flaky)
     with pytest.raises(KeyboardInterrupt):
-        sweep.run_sweep(load_preset("tiny"), out, progress=False)
+        sweep.run_sweep(load_preset("tiny"), out, progress=False, threads=1)
     parts = Path(str(out) + ".parts")
     assert len(list(parts.glob("*.npz"))) == 2 and not out.exists()
     monkeypatch.setattr(sweep, "run_chunk", real)
