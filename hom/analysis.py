@@ -455,6 +455,19 @@ def runner_up(rows: list[dict], letter: str, chosen: dict) -> dict | None:
     return sorted(others, key=lambda r: (-r["total"], -r["class_score"], -r["family_score"], r["drag"]))[0]
 
 
+def chosen_and_runner_up(ds: xr.Dataset, rows: list[dict], choice: dict) -> dict:
+    """{paper point: (index of its chosen candidate in ``ds``, index of its runner-up or None)}
+    for a calibration sweep, its :func:`calibration_table` rows and :func:`choose_constants`."""
+    names = [str(n) for n in ds.point_name.values]
+    pairs = {}
+    for letter, p in choice["points"].items():
+        best = next(r for r in rows if r["paper_point"] == letter and abs(r["a_A"] - choice["a_A"]) < 1e-9
+                    and abs(r["drag"] - p["drag"]) < 1e-9)
+        second = runner_up(rows, letter, best)
+        pairs[letter] = (names.index(best["name"]), names.index(second["name"]) if second else None)
+    return pairs
+
+
 def fine_grid(values: list[float], chosen: float) -> list[float]:
     """The pre-registered second pass: the coarse pass's chosen a_A and its two grid neighbours."""
     values = sorted(values)

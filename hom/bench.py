@@ -10,6 +10,7 @@ spent in the step kernel, the ratio to numpy, and the CPU's physical ceiling in 
 from __future__ import annotations
 
 import argparse
+import math
 import importlib.util
 import json
 import statistics
@@ -59,7 +60,8 @@ def _load_reference():
 
 
 def _launch(n_traj: int):
-    bp = from_bath(**PAPER_POINTS["C"], drag=0.17)
+    # pinned (C = 0.17, a_A = sqrt 2, as in every earlier measurement) so numbers compare across versions
+    bp = from_bath(**PAPER_POINTS["C"], drag=0.17, a_A=math.sqrt(2.0))
     p = bp.params
     # 1 lambda_F path difference; start close to the crossing so the droplets interact
     pos, vel = hom_launch(2 * np.pi, p.speed, d_hat=bp.d_hat, seed=0, realisations=np.arange(n_traj))

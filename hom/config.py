@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from hom.errors import ConfigError, HomError
-from hom.params import AlphaModel, ModelParams, from_bath
+from hom.params import CALIBRATED_A_A, AlphaModel, ModelParams, from_bath
 
 def _preset_dir() -> Path:
     """The shipped presets: data/presets/ of a source tree, else the installed hom.presets."""
@@ -112,7 +112,7 @@ POINT: dict[str, Key] = {
     "diameter_mm": Key(_NUM, None, "mm", "(0, 5]", "droplet diameter (instead of d_hat)", 0.0, 5.0),
     "gamma_ratio": Key(_NUM, None, "1", "(0, 1)", "forcing Gamma = gamma / gamma_F", 0.0, 1.0),
     "drag": Key(_NUM, 0.17, "1", "(0, 10]", "drag coefficient C", 0.0, 10.0),
-    "a_A": Key(_NUM, math.sqrt(2.0), "1", "(0, 100]", "wave amplitude prefactor (uncertain)", 0.0, 100.0),
+    "a_A": Key(_NUM, CALIBRATED_A_A, "1", "(0, 100]", "wave amplitude prefactor (uncertain; 1.7: calibrated)", 0.0, 100.0),
     "alpha_model": Key(str, "growth_rate", "", ", ".join(m.value for m in AlphaModel), "spatial damping model",
                        choices=tuple(m.value for m in AlphaModel)),
     "kappa": Key(_NUM, None, "T_F M_e", "(0, 1e6]", "direct: mass / drag", 0.0, 1e6),

@@ -18,6 +18,9 @@ from scipy import integrate, optimize, special
 from hom.errors import ParameterError
 
 G = 9.81  # gravitational acceleration [m/s^2]
+#: The wave-amplitude prefactor hom decided by calibration against the paper (README, "The
+#: calibration"; data/calibration.nc and data/calibration_fine.nc).
+CALIBRATED_A_A = 1.7
 
 
 class AlphaModel(str, enum.Enum):
@@ -216,7 +219,7 @@ def from_bath(
     d_hat: float | None = None,
     gamma_ratio: float,
     drag: float,
-    a_A: float = math.sqrt(2.0),
+    a_A: float = CALIBRATED_A_A,
     alpha_model: AlphaModel | str = AlphaModel.GROWTH_RATE,
     bath: Bath | None = None,
 ) -> BathPoint:
@@ -224,8 +227,8 @@ def from_bath(
 
     Give the droplet either as ``diameter_mm`` [mm] or as ``d_hat`` = d / lambda_F.
     gamma_ratio: Gamma = gamma / gamma_F in (0, 1). drag: C, typically 0.17 to 0.33.
-    a_A: O(1) prefactor of the wave amplitude A (uncertain; sqrt(2) satisfies beta >= 3 at all
-    six paper points with C = 0.17). alpha_model: see :class:`AlphaModel`.
+    a_A: O(1) prefactor of the wave amplitude A (uncertain; default: the calibrated 1.7, README
+    "The calibration"; sqrt 2 was the earlier choice). alpha_model: see :class:`AlphaModel`.
     """
     bath = bath or Bath()
     if (diameter_mm is None) == (d_hat is None):

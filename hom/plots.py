@@ -61,14 +61,7 @@ def dip_figure(ds, *, ncols: int = 3, show_unresolved: bool = True):
             ax.set_xlabel("τ (λ_F)")
         if np.isfinite(float(ds.d_hat[k])):
             _diameter_bar(ax, float(ds.d_hat[k]), y0=0.5)
-    handles, labels = [], []
-    for ax in axes.flat:
-        for h, lab in zip(*ax.get_legend_handles_labels()):
-            if lab not in labels:
-                handles.append(h)
-                labels.append(lab)
-    fig.legend(handles, labels, loc="lower center", ncol=min(4, len(labels)), fontsize=8, frameon=False)
-    fig.tight_layout(rect=(0, 0.08, 1, 1))
+    _shared_legend(fig, axes, fontsize=8, bottom=0.08)
     return fig
 
 
@@ -345,15 +338,16 @@ def phase_figure(in_phase, out_of_phase, *, ncols: int = 3):
     return fig
 
 
-def _shared_legend(fig, axes):
+def _shared_legend(fig, axes, *, fontsize: float = 7, bottom: float = 0.1):
+    """One legend below all panels, each label once."""
     handles, labels = [], []
     for ax in axes.flat:
         for h, lab in zip(*ax.get_legend_handles_labels()):
             if lab not in labels:
                 handles.append(h)
                 labels.append(lab)
-    fig.legend(handles, labels, loc="lower center", ncol=min(4, len(labels)), fontsize=7, frameon=False)
-    fig.tight_layout(rect=(0, 0.1, 1, 1))
+    fig.legend(handles, labels, loc="lower center", ncol=min(4, len(labels)), fontsize=fontsize, frameon=False)
+    fig.tight_layout(rect=(0, bottom, 1, 1))
 
 
 def angle_figure(ds, *, point: int = 0):

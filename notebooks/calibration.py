@@ -90,13 +90,6 @@ table[["paper_point", "drag", "a_A", "beta", "classes_seen", "paper_classes", "d
 # Each point's chosen candidate beside its runner-up (the best other (a_A, C) of the fine pass).
 
 # %%
-names = [str(n) for n in fine.point_name.values]
-pairs = {}
-for letter, p in final["points"].items():
-    best = next(r for r in fine_rows if r["paper_point"] == letter and abs(r["a_A"] - final["a_A"]) < 1e-9
-                and abs(r["drag"] - p["drag"]) < 1e-9)
-    second = analysis.runner_up(fine_rows, letter, best)
-    pairs[letter] = (names.index(best["name"]), names.index(second["name"]) if second else None)
-fig = plots.candidate_dips_figure(fine, pairs)
+fig = plots.candidate_dips_figure(fine, analysis.chosen_and_runner_up(fine, fine_rows, final))
 if FIGURES:
     fig.savefig(Path(FIGURES) / "calibration_candidates.png", dpi=110)

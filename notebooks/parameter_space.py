@@ -5,6 +5,8 @@
 #     text_representation:
 #       extension: .py
 #       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.8
 #   kernelspec:
 #     display_name: Python 3 (ipykernel)
 #     language: python
@@ -14,7 +16,8 @@
 # %% [markdown]
 # # The β–κ parameter space
 #
-# Curves traced by droplets of d = 0.6 … 1.0 mm for drag C = 0.17 and 0.33 as Γ varies, the
+# Curves traced by droplets of d = 0.6 … 1.0 mm for drag C = 0.17 and 0.33 as Γ varies (at the
+# calibrated a_A of the datasets), the
 # walking threshold β = 2 and the line β = 3, markers for the classes seen with probability
 # above 20 % (the paper's rule) at every simulated point, and in grey the (κ, β) where initially
 # parallel walkers at α̂ = 0 unbind.
@@ -43,7 +46,8 @@ import hom.plots as plots  # noqa: E402
 
 sweeps = [analysis.open_sweep(p) for p in SWEEPS]
 parallel = analysis.open_sweep(PARALLEL) if PARALLEL else None
-fig = plots.parameter_space_figure(plots.bath_curves(), sweeps=sweeps, parallel=parallel)
+a_A = float(sweeps[0].a_A.values[0])  # the bath curves move with the wave-amplitude prefactor
+fig = plots.parameter_space_figure(plots.bath_curves(a_A=a_A), sweeps=sweeps, parallel=parallel)
 if FIGURE:
     fig.savefig(FIGURE, dpi=150)
 

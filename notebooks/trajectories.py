@@ -5,6 +5,8 @@
 #     text_representation:
 #       extension: .py
 #       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.8
 #   kernelspec:
 #     display_name: Python 3 (ipykernel)
 #     language: python
@@ -19,7 +21,7 @@
 # Then the wavefield h(x, y) of one bound pair, evaluated on a grid by a Warp kernel.
 
 # %% tags=["parameters"]
-DATASETS = ["../data/paper.nc", "../data/calibration.nc"]  # sweeps to take examples from
+DATASETS = ["../data/paper.nc", "../data/parameter_space.nc"]  # sweeps to take examples from
 REGENERATE = False  # True: (re)run the full-scale sweeps first (resumable; see README for times)
 EVERY = 0.5  # trajectory sampling [T_F M_e]
 WAVE_TIME = None  # time of the wavefield snapshot [T_F M_e]; None: the run's end
@@ -32,7 +34,7 @@ if REGENERATE:
     from hom.sweep import run_sweep
 
     run_sweep(load_preset("paper"), DATASETS[0], resume=True)
-    run_sweep(load_preset("calibration"), DATASETS[1], resume=True)
+    run_sweep(load_preset("parameter_space"), DATASETS[1], resume=True)
 
 # %%
 import hom.analysis as analysis  # noqa: E402

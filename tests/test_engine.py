@@ -51,7 +51,7 @@ def test_matches_plain_numpy_reference(point_c):
     dt, window = 1 / 32, 10.0
     ref = ReferenceWalkers(p.kappa, p.beta, p.alpha_hat, p.memory, pos, vel, dt=dt, window=window)
     r, v = ref.run(320)
-    ds = simulate(p, pos, vel, t_end=10.0, dt=dt, history=window, tiers="brute", threads=1)
+    ds = simulate(p, pos, vel, t_end=10.0, dt=dt, history=window, tiers="brute", bessel="exact", threads=1)
     assert np.max(np.abs(_final(ds) - r)) <= 1e-8
     vel_hom = np.stack([ds.vx.isel(time=-1).values, ds.vy.isel(time=-1).values], -1)
     assert np.max(np.abs(vel_hom - v)) <= 1e-8

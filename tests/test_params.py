@@ -94,7 +94,7 @@ def test_point_c_by_hand():
     nu = 1 / (2 * td * k * k)
     A = math.sqrt(2) * math.sqrt(nu * (2 / f) / (2 * math.pi)) * k**3 * R**2 / (3 * k * k * R * R + rho * g * R * R / sig) * m * g * 0.2 / sig
     me = td / ((2 / f) * 0.12)
-    bp = from_bath(d_hat=0.13, gamma_ratio=0.88, drag=0.17)
+    bp = from_bath(d_hat=0.13, gamma_ratio=0.88, drag=0.17, a_A=math.sqrt(2))
     assert bp.params.memory == pytest.approx(me, rel=1e-12)
     assert bp.params.kappa == pytest.approx(m / (D * (2 / f) * me), rel=1e-12)
     assert bp.params.beta == pytest.approx(m * g * A * k * k * (2 / f) * me**2 / D, rel=1e-12)

@@ -31,6 +31,21 @@ def _same_data(a: xr.Dataset, b: xr.Dataset):
     xr.testing.assert_identical(a, b)
 
 
+def _interrupt_on_call(monkeypatch, n: int):
+    """Make the n-th chunk computed raise KeyboardInterrupt, as a Ctrl-C would."""
+    real = sweep.run_chunk
+    calls = {"n": 0}
+
+    def flaky(*args, **kwargs):
+        calls["n"] += 1
+        if calls["n"] == n:
+            raise KeyboardInterrupt
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(sweep, "run_chunk", flaky)
+    return real
+
+
 @pytest.fixture(scope="module")
 def tiny_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("tiny") / "tiny.nc"
@@ -83,16 +98,7 @@ def test_same_result_for_any_thread_count_and_chunking(tiny_run, tmp_path):
 
 def test_interrupt_then_resume_equals_uninterrupted(tiny_run, tmp_path, monkeypatch):
     out = tmp_path / "resume.nc"
-    real = sweep.run_chunk
-    calls = {"n": 0}
-
-    def flaky(*args, **kwargs):
-        calls["n"] += 1
-        if calls["n"] == 3:
-            raise KeyboardInterrupt
-        return real(*args, **kwargs)
-
-    monkeypatch.setattr(sweep, "run_chunk", flaky)
+    real = _interrupt_on_call(monkeypatch, 3)
     with pytest.raises(KeyboardInterrupt):
         sweep.run_sweep(load_preset("tiny"), out, progress=False, threads=1)
     parts = Path(str(out) + ".parts")
@@ -310,16 +316,7 @@ def test_every_units_attribute_parses_as_udunits(tiny_run):
 
 def test_truncated_part_is_recomputed_on_resume(tiny_run, tmp_path, monkeypatch, capsys):
     out = tmp_path / "heal.nc"
-    real = sweep.run_chunk
-    calls = {"n": 0}
-
-    def flaky(*args, **kwargs):
-        calls["n"] += 1
-        if calls["n"] == 4:
-            raise KeyboardInterrupt
-        return real(*args, **kwargs)
-
-    monkeypatch.setattr(sweep, "run_chunk", flaky)
+    real = _interrupt_on_call(monkeypatch, 4)
     with pytest.raises(KeyboardInterrupt):
         sweep.run_sweep(load_preset("tiny"), out, progress=False, threads=1)
     parts = sorted(Path(str(out) + ".parts").glob("*.npz"))
@@ -377,16 +374,7 @@ def test_angle_axis_and_phase(tmp_path, monkeypatch):
     cfg = load_preset("tiny").with_overrides(launch={"angle_deg": [60, 90], "phase": "out"})
     assert cfg.angles == [60.0, 90.0]
     out = tmp_path / "angles.nc"
-    real = sweep.run_chunk
-    calls = {"n": 0}
-
-    def flaky(*args, **kwargs):
-        calls["n"] += 1
-        if calls["n"] == 5:
-            raise KeyboardInterrupt
-        return real(*args, **kwargs)
-
-    monkeypatch.setattr(sweep, "run_chunk", flaky)
+    real = _interrupt_on_call(monkeypatch, 5)
     with pytest.raises(KeyboardInterrupt):
         sweep.run_sweep(cfg, out, progress=False, threads=1)
     monkeypatch.setattr(sweep, "run_chunk", real)

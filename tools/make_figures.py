@@ -20,7 +20,7 @@ OUT = DATA / "figures"
 UNRESOLVED = [("promenade: symmetric, then asymmetric", "A", 0.16, 2),
               ("promenade: asymmetric, then symmetric", "B", 0.0, 7),
               ("promenade: separation still drifting", "A", 0.0, 41),
-              ("in line 6.1 λ_F apart (beyond 30)", "A", 1.75, 0)]
+              ("in line, 6.1 λ_F apart (beyond 30)", "A", 1.75, 0)]
 #: One film per class family: (file stem, point, tau [lambda_F], realisation) of data/paper.nc.
 FILMS = [("uncorrelated", "B", 2.71, 0), ("promenade_symmetric", "F", 0.48, 0), ("orbit_large", "C", 2.23, 5),
          ("chase_circular", "F", 2.55, 0)]
@@ -55,8 +55,11 @@ def figures():
     for label, name, tau, r in UNRESOLVED:
         p, t = _index(paper, name, tau)
         x, y, _ = analysis.resimulate(paper, p, t, r, every=0.5)
-        stuck[f"{label}: {name}, τ = {float(paper.tau[t]):.2f}, run {r}"] = (x, y, float(paper.d_hat.values[p]))
-    plots.trajectory_figure(stuck, ncols=2).savefig(OUT / "unresolved.png", dpi=110)
+        stuck[f"{label}\n{name}, τ = {float(paper.tau[t]):.2f} λ_F, run {r}"] = (x, y, float(paper.d_hat.values[p]))
+    fig = plots.trajectory_figure(stuck, ncols=2)
+    fig.set_size_inches(8.0, 7.5)
+    fig.tight_layout()
+    fig.savefig(OUT / "unresolved.png", dpi=100)
     reps = analysis.representatives(paper)
     label = next((c for c in ("orbit_large", "orbit_small", "promenade_symmetric") if c in reps), None)
     if label:
@@ -72,14 +75,7 @@ def figures():
         if (DATA / fine).exists():
             ds = analysis.open_sweep(DATA / fine)
             rows = analysis.calibration_table(ds)
-            final = analysis.choose_constants(rows)
-            names = [str(n) for n in ds.point_name.values]
-            pairs = {}
-            for letter, pt in final["points"].items():
-                best = next(r for r in rows if r["paper_point"] == letter and abs(r["a_A"] - final["a_A"]) < 1e-9
-                            and abs(r["drag"] - pt["drag"]) < 1e-9)
-                second = analysis.runner_up(rows, letter, best)
-                pairs[letter] = (names.index(best["name"]), names.index(second["name"]) if second else None)
+            pairs = analysis.chosen_and_runner_up(ds, rows, analysis.choose_constants(rows))
             plots.candidate_dips_figure(ds, pairs).savefig(OUT / "calibration_candidates.png", dpi=90)
     if (DATA / "out_of_phase.nc").exists():
         plots.phase_figure(paper, analysis.open_sweep(DATA / "out_of_phase.nc")).savefig(OUT / "phase.png", dpi=110)
@@ -95,8 +91,8 @@ def films():
     paper = analysis.open_sweep(DATA / "paper.nc")
     for stem, name, tau, r in FILMS:
         p, t = _index(paper, name, tau)
-        frames = record_frames(paper, p, t, r, every=3.0, start=40.0, grid=64)
-        path = write_animation(frames, out / f"{stem}.gif", fps=10, size_px=240)
+        frames = record_frames(paper, p, t, r, every=4.0, start=40.0, grid=56)
+        path = write_animation(frames, out / f"{stem}.gif", fps=8, size_px=220)
         print(f"{path.name}: {path.stat().st_size / 1024:.0f} kB ({frames.title}); outcome in the sweep: "
               f"{analysis.CLASSES[int(paper.outcome.values[p, t, r])]}")
 
