@@ -43,8 +43,8 @@ SPEED_LIMIT_FACTOR = 20.0
 #: Early stop of decided pairs (docs/model.md section 5.3): a pair is checked every
 #: STOP_CHECK_EVERY [T_F M_e]; it stops stepping once it is at least STOP_MIN_DISTANCE [1/k_F]
 #: apart (twice the classifier's unbound separation) and receding so fast that the largest
-#: heading change its partner's wave can still force is below STOP_MAX_TURN [rad], an eighth of
-#: the half turn (pi/4 each) that two walkers leaving at right angles need to approach again.
+#: heading change its partner's wave can still force is below STOP_MAX_TURN [rad]: half of the
+#: pi/4 that each of two walkers leaving at right angles must turn before they can approach again.
 STOP_CHECK_EVERY = 5.0
 STOP_MIN_DISTANCE = 60.0
 STOP_MAX_TURN = math.pi / 8.0

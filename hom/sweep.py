@@ -32,8 +32,9 @@ from hom.config import LAMBDA_F, SweepConfig, load, load_preset, preset_names
 from hom.errors import ConfigError, HomError
 from hom.params import ModelParams
 
+#: The paper hom follows. A journal reference could not be checked here, so only the arXiv one.
 REFERENCE = ("R. N. Valani, A. C. Slim and T. Simula, Hong-Ou-Mandel-like two-droplet correlations, "
-             "Chaos 29, 031102 (2019)")
+             "arXiv:1806.03759")
 
 
 @dataclass(frozen=True)

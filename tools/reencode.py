@@ -10,7 +10,7 @@ import pathlib
 
 import xarray as xr
 
-from hom.sweep import write_netcdf
+from hom.sweep import REFERENCE, write_netcdf
 
 
 def main(argv=None):
@@ -29,6 +29,9 @@ def main(argv=None):
         if args.commit and ds.attrs.get("git_commit") != args.commit:
             notes.append(f"git_commit {ds.attrs.get('git_commit')} -> {args.commit} (the code the sweep ran)")
             ds.attrs["git_commit"] = args.commit
+        if ds.attrs.get("references") != REFERENCE:
+            notes.append("references: the arXiv reference only (the journal one could not be checked)")
+            ds.attrs["references"] = REFERENCE
         for var in ds.variables.values():
             var.encoding = {}
         if notes:
