@@ -636,7 +636,8 @@ def main(argv=None) -> int:
         if args.dry_run:
             print(json.dumps({k: v for k, v in cfg.data.items() if k != "raw"}, indent=2, default=str))
             n = sum(c.size for c in chunks)
-            print(f"# {len(cfg.points)} point(s) x {len(cfg.taus)} tau x "
+            angles = f"{len(cfg.angles)} angles x " if cfg.angles else ""
+            print(f"# {len(cfg.points)} point(s) x {angles}{len(cfg.taus)} tau x "
                   f"{cfg.section('run')['realisations']} realisations = {n} trajectories in {len(chunks)} chunks")
             return 0
         out = args.out or Path(f"{args.preset or Path(args.config).stem}.nc")

@@ -61,12 +61,15 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("dataset")
     ap.add_argument("--json", default=None)
+    ap.add_argument("--point", default=None, help="only this point (its name in the dataset)")
     args = ap.parse_args(argv)
     ds = analysis.open_sweep(args.dataset)
+    only = None if args.point is None else [str(n) for n in ds.point_name.values].index(args.point)
     codes = ds.outcome.values
     names = [str(n) for n in ds.point_name.values]
     report = {"dataset": args.dataset, "unresolved": [], "promenading": {}}
-    unresolved = [tuple(int(v) for v in idx) for idx in np.argwhere(codes == classify.Outcome.UNRESOLVED)]
+    unresolved = [tuple(int(v) for v in idx) for idx in np.argwhere(codes == classify.Outcome.UNRESOLVED)
+                  if only is None or idx[0] == only]
     status = ds.status.values
     print(f"{len(unresolved)} unresolved of {codes.size} runs")
     if unresolved:
@@ -84,7 +87,8 @@ def main(argv=None):
         for (name, key), n in sorted(tally.items()):
             print(f"  {name}: {n:3d}  {key}")
     prom = [tuple(int(v) for v in idx) for idx in np.argwhere(
-        (codes == classify.Outcome.PROMENADE_SYMMETRIC) | (codes == classify.Outcome.PROMENADE_ASYMMETRIC))]
+        (codes == classify.Outcome.PROMENADE_SYMMETRIC) | (codes == classify.Outcome.PROMENADE_ASYMMETRIC))
+            if only is None or idx[0] == only]
     print(f"{len(prom)} promenading runs")
     if prom:
         pos, vel, sdt = windows(ds, prom)
