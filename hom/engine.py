@@ -338,7 +338,8 @@ def record_schedule(t_end: float, dt: float, record_every: float):
 
 
 def partner_turn_bound(pos: np.ndarray, vel: np.ndarray, params: ModelParams) -> np.ndarray:
-    """Largest heading change [rad] the partner's wave can still force on a receding pair.
+    """Estimated largest heading change [rad] the partner's wave can still force on a receding
+    pair (docs/model.md section 5.3; an estimate checked on data, not a proof).
 
     pos, vel [trajectory, 2, 2]. With d the separation and w = d' > 0 the recession speed, the
     partner's wave at the droplet has the envelope A(d) = beta B / sqrt(d) / sqrt(1 + V^2)
