@@ -238,8 +238,6 @@ def resimulate(ds: xr.Dataset, point: int, tau: int, realisation: int, *, every:
     from hom.sweep import Chunk, _marks, run_chunk
 
     cfg = resolve(config_of(ds)["raw"]).with_overrides(output={"save_trajectories": True, "trajectory_every": every})
-    if angle < 0 and "angle" in ds.dims:
-        raise DatasetError("this sweep has an angle axis: give angle=INDEX")
     r = run_chunk(cfg.to_json(), Chunk(point, tau, realisation, realisation + 1, angle=angle))
     times = np.array(_marks(cfg)[2]) * cfg.section("run")["dt"]
     if full:
@@ -256,15 +254,11 @@ def wavefield_at(ds: xr.Dataset, point: int, tau: int, realisation: int, *, time
     the droplet positions [droplet, 2].
     """
     from hom.config import resolve
-    from hom.engine import Ensemble
-    from hom.sweep import Chunk, chunk_launch, phase_signs, point_params, run_numerics
+    from hom.sweep import Chunk, chunk_ensemble
 
     cfg = resolve(config_of(ds)["raw"])
-    run = cfg.section("run")
-    pos, vel, _ = chunk_launch(cfg, Chunk(point, tau, realisation, realisation + 1, angle=angle))
-    ens = Ensemble(point_params(cfg, point), pos, vel, numerics=run_numerics(cfg), device=run["device"],
-                   phase=phase_signs(cfg))
-    ens.advance(int(round(time / run["dt"])))
+    ens = chunk_ensemble(cfg, Chunk(point, tau, realisation, realisation + 1, angle=angle))
+    ens.advance(int(round(time / cfg.section("run")["dt"])))
     p, _, _ = ens.state()
     centre = p[0].mean(axis=0)
     x = centre[0] + np.linspace(-half_width, half_width, n)
@@ -314,12 +308,10 @@ def held_out_table(ds: xr.Dataset) -> list[dict]:
         k = names.index(letter)
         t = int(np.argmin(np.abs(ds.tau.values - tau)))
         pk = prob.isel(point=k, tau=t)
-        counts = pk["count"].values
-        top = CLASSES[int(np.argmax(counts))]
+        count = int(pk["count"].sel(outcome_class=cls))
         rows.append({"point": letter, "paper_tau": tau, "grid_tau": float(ds.tau.values[t]), "paper_class": cls,
-                     "count": int(pk["count"].sel(outcome_class=cls)), "n": int(pk["n"]),
-                     "probability": float(pk.probability.sel(outcome_class=cls)), "appears": bool(pk["count"].sel(outcome_class=cls) > 0),
-                     "most_frequent": top})
+                     "count": count, "n": int(pk["n"]), "probability": float(pk.probability.sel(outcome_class=cls)),
+                     "appears": count > 0, "most_frequent": CLASSES[int(np.argmax(pk["count"].values))]})
     return rows
 
 
@@ -432,11 +424,10 @@ def choose_constants(rows: list[dict]) -> dict:
     chosen = max(values, key=lambda a: (table[a][3], table[a][0], table[a][1], table[a][2], -abs(a - A_PRIOR)))
     per_point = {}
     for letter in letters:
-        b = _best_row(rows, letter, chosen)
-        own = max((a for a in values if _best_row(rows, letter, a) is not None),
-                  key=lambda a: (_best_row(rows, letter, a)["total"], _best_row(rows, letter, a)["class_score"],
-                                 -abs(a - A_PRIOR)))
-        ob = _best_row(rows, letter, own)
+        best = {a: r for a in values if (r := _best_row(rows, letter, a)) is not None}
+        b = best.get(chosen)
+        own = max(best, key=lambda a: (best[a]["total"], best[a]["class_score"], -abs(a - A_PRIOR)))
+        ob = best[own]
         per_point[letter] = None if b is None else {
             "drag": b["drag"], "total": b["total"], "class_score": b["class_score"], "dip_score": b["dip_score"],
             "family_score": b["family_score"], "reproduced": b["total"] >= 1.0, "classes_seen": b["classes_seen"],

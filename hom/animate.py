@@ -65,17 +65,12 @@ def record_frames(ds, point: int, tau: int, realisation: int, *, angle: int = -1
     with ``margin`` [1/k_F] to spare."""
     from hom.analysis import config_of
     from hom.config import resolve
-    from hom.engine import Ensemble
-    from hom.sweep import Chunk, chunk_launch, phase_signs, point_params, run_numerics
+    from hom.sweep import Chunk, chunk_ensemble
 
     cfg = resolve(config_of(ds)["raw"])
     run = cfg.section("run")
     dt = run["dt"]
-    pos, vel, flips = chunk_launch(cfg, Chunk(point, tau, realisation, realisation + 1, angle=angle))
-    splitter = cfg.section("splitter")
-    ens = Ensemble(point_params(cfg, point), pos, vel, numerics=run_numerics(cfg), device=run["device"],
-                   phase=phase_signs(cfg), split_flip=flips,
-                   split_halfwidth=splitter["halfwidth"] * LAMBDA_F if splitter["enabled"] else 0.0)
+    ens = chunk_ensemble(cfg, Chunk(point, tau, realisation, realisation + 1, angle=angle))
     step_every = max(1, int(round(every / dt)))
     n_total = int(round(run["t_end"] / dt))
     first = int(round(start / dt))

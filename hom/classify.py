@@ -158,29 +158,28 @@ def _codes(f: dict[str, np.ndarray]) -> np.ndarray:
     return codes
 
 
-def _classify_window(pos: np.ndarray, vel: np.ndarray, sample_dt: float) -> tuple[np.ndarray, np.ndarray]:
-    """Codes and separation mid-range for one window; pos, vel [n, 2, time, 2]."""
-    f = window_features(pos, vel, sample_dt)
-    return _codes(f), f["d_midrange"]
+def _window_and_halves(pos: np.ndarray, vel: np.ndarray, sample_dt: float) -> dict[str, dict]:
+    """:func:`window_features` of the whole window and of its two halves, and the settle
+    test's drift: how far the separation's mid-range moves between the halves, as a fraction of
+    the mean separation. The one place the settle test is computed."""
+    half = pos.shape[2] // 2
+    parts = {"window": window_features(pos, vel, sample_dt),
+             "first_half": window_features(pos[:, :, :half], vel[:, :, :half], sample_dt),
+             "second_half": window_features(pos[:, :, half:], vel[:, :, half:], sample_dt)}
+    parts["drift"] = (np.abs(parts["second_half"]["d_midrange"] - parts["first_half"]["d_midrange"])
+                      / np.maximum(parts["window"]["d_mean"], 1e-300))
+    return parts
 
 
 def explain(pos, vel, *, sample_dt: float) -> list[dict]:
     """Why each pair got its label: the features and labels of the whole window and of its two
     halves, and the drift of the separation's mid-range (the settle test). One dict per pair."""
-    pos = np.asarray(pos, dtype=float)
-    vel = np.asarray(vel, dtype=float)
-    half = pos.shape[2] // 2
-    parts = {"window": (pos, vel), "first_half": (pos[:, :, :half], vel[:, :, :half]),
-             "second_half": (pos[:, :, half:], vel[:, :, half:])}
-    out = [{} for _ in range(len(pos))]
-    for name, (p, v) in parts.items():
-        f = window_features(p, v, sample_dt)
+    parts = _window_and_halves(np.asarray(pos, dtype=float), np.asarray(vel, dtype=float), sample_dt)
+    out = [{"drift": float(drift)} for drift in parts.pop("drift")]
+    for name, f in parts.items():
         codes = _codes(f)
-        for k in range(len(pos)):
+        for k in range(len(out)):
             out[k][name] = {"label": Outcome(codes[k]).label, **{key: float(val[k]) for key, val in f.items()}}
-    for k in range(len(pos)):
-        mids = out[k]["first_half"]["d_midrange"], out[k]["second_half"]["d_midrange"]
-        out[k]["drift"] = abs(mids[1] - mids[0]) / max(out[k]["window"]["d_mean"], 1e-300)
     return out
 
 
@@ -215,24 +214,21 @@ def classify_batch(pos, vel, *, sample_dt: float, status=None) -> dict[str, np.n
         raise ValueError(f"classify needs [trajectory, 2, time>=8, 2] samples, got {pos.shape}")
     if not (np.isfinite(sample_dt) and sample_dt > 0):
         raise ValueError(f"sample_dt = {sample_dt!r} must be a positive time step")
-    codes, _ = _classify_window(pos, vel, sample_dt)
-    half = pos.shape[2] // 2
-    first, mid_first = _classify_window(pos[:, :, :half], vel[:, :, :half], sample_dt)
-    second, mid_second = _classify_window(pos[:, :, half:], vel[:, :, half:], sample_dt)
-    d = np.linalg.norm(pos[:, 1] - pos[:, 0], axis=-1)
+    parts = _window_and_halves(pos, vel, sample_dt)
+    codes, first, second = (_codes(parts[name]) for name in ("window", "first_half", "second_half"))
     bound = np.isin(codes, [o.value for o in BOUND])
-    drift = np.abs(mid_second - mid_first) / np.maximum(d.mean(axis=1), 1e-300)
-    settled = np.where(bound, (first == second) & (first == codes) & (drift < SETTLE_DRIFT),
+    settled = np.where(bound, (first == second) & (first == codes) & (parts["drift"] < SETTLE_DRIFT),
                        codes == Outcome.UNCORRELATED)
     codes = np.where(bound & ~settled, Outcome.UNRESOLVED, codes).astype(np.int8)
     finite = np.all(np.isfinite(pos), axis=(1, 2, 3)) & np.all(np.isfinite(vel), axis=(1, 2, 3))
     bad = ~finite if status is None else (~finite | (np.asarray(status) != 0))
     codes[bad] = Outcome.UNRESOLVED
     settled = settled & ~bad
+    w = parts["window"]
     return {
         "outcome": codes,
-        "mean_separation": np.where(bad, np.nan, d.mean(axis=1)),
-        "min_separation": np.where(bad, np.nan, d.min(axis=1)),
-        "max_separation": np.where(bad, np.nan, d.max(axis=1)),
+        "mean_separation": np.where(bad, np.nan, w["d_mean"]),
+        "min_separation": np.where(bad, np.nan, w["d_min"]),
+        "max_separation": np.where(bad, np.nan, w["d_max"]),
         "settled": settled,
     }

@@ -84,7 +84,7 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "separation": Key(_NUM, 1.2, "lambda_F", "(0, 20]", "parallel experiment: initial distance", 0.0, 20.0),
     },
     "splitter": {
-        "enabled": Key(bool, False, "", "true, false", "the ad hoc beam splitter (docs/model.md section 5)"),
+        "enabled": Key(bool, False, "", "true, false", "the ad hoc beam splitter (docs/model.md section 5.4)"),
         "halfwidth": Key(_NUM, 0.5, "lambda_F", "(0, 10]", "half width of the strip |x| < halfwidth", 0.0, 10.0),
     },
     "classify": {

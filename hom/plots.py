@@ -155,13 +155,21 @@ def trajectory_figure(cases: dict, *, ncols: int = 4, d_hat: float | None = None
     return fig
 
 
-def comoving_offsets(x, y, *, last: float = 0.3):
+#: Fraction of a run, at its end, in which the promenading panels show the pair's motion.
+PROMENADE_TAIL = 0.3
+
+
+def _tail(n: int, last: float) -> slice:
+    """The last fraction of n samples (at least 8)."""
+    return slice(n - max(8, int(last * n)), n)
+
+
+def comoving_offsets(x, y, *, last: float = PROMENADE_TAIL):
     """Each droplet's offset from the centre of mass over the last fraction of a run, in the
     frame of travel: (along, across) [droplet, time] in 1/k_F, 'along' on the net COM
     displacement. Mirror-symmetric (symmetric) promenaders move only across; asymmetric ones
     also along (they take turns to lead), or their COM wanders across its line."""
-    n = x.shape[1]
-    sl = slice(n - max(8, int(last * n)), n)
+    sl = _tail(x.shape[1], last)
     px, py = x[:, sl], y[:, sl]
     cx, cy = px.mean(axis=0), py.mean(axis=0)
     track = np.array([cx[-1] - cx[0], cy[-1] - cy[0]])
@@ -176,10 +184,9 @@ def comoving_offsets(x, y, *, last: float = 0.3):
 
 def _promenade_inset(ax, x, y):
     """The centre-of-mass path, and an inset of the droplets in the frame that travels with the
-    pair's straight line: vertical strokes for a symmetric promenade, loops for an asymmetric one."""
+    pair's straight line: mirror-image strokes for a symmetric promenade, loops for an asymmetric one."""
     cx, cy = x.mean(axis=0) / LAMBDA_F, y.mean(axis=0) / LAMBDA_F
-    n = x.shape[1]
-    tail = slice(n - max(8, int(0.3 * n)), n)
+    tail = _tail(x.shape[1], PROMENADE_TAIL)
     ax.plot(cx[tail], cy[tail], color="k", lw=0.8, ls="--", label="centre of mass")
     inset = ax.inset_axes([0.58, 0.04, 0.4, 0.4])
     along, across = comoving_offsets(x, y)

@@ -29,7 +29,7 @@ from hom import __version__
 from hom.classify import classify, flag_attrs
 from hom.cf import LENGTH, MODEL_UNITS, SPEED, TIME, WAVELENGTH, model_attrs
 from hom.config import LAMBDA_F, SweepConfig, load, load_preset, preset_names
-from hom.errors import ConfigError, HomError
+from hom.errors import ConfigError, HomError, ParameterError
 from hom.params import ModelParams
 
 #: The paper hom follows. A journal reference could not be checked here, so only the arXiv one.
@@ -68,8 +68,19 @@ def plan_chunks(cfg: SweepConfig) -> list[Chunk]:
 
 
 def chunk_angle(cfg: SweepConfig, chunk: Chunk) -> float:
-    """The crossing angle [degree] of a chunk."""
-    return cfg.angles[chunk.angle] if chunk.angle >= 0 else cfg.section("launch")["angle_deg"]
+    """The crossing angle [degree] of a chunk; on an angle axis the chunk must name its index."""
+    if cfg.angles is None:
+        return cfg.section("launch")["angle_deg"]
+    if not 0 <= chunk.angle < len(cfg.angles):
+        raise ParameterError(f"angle index {chunk.angle} is out of range for this sweep's angle axis; "
+                             f"allowed [0, {len(cfg.angles) - 1}] ({', '.join(f'{a:g}' for a in cfg.angles)} degrees)")
+    return cfg.angles[chunk.angle]
+
+
+def splitter_halfwidth(cfg: SweepConfig) -> float:
+    """Half width [1/k_F] of the beam splitter's strip, 0 when it is off (docs/model.md 5.4)."""
+    splitter = cfg.section("splitter")
+    return splitter["halfwidth"] * LAMBDA_F if splitter["enabled"] else 0.0
 
 
 def phase_signs(cfg: SweepConfig) -> np.ndarray:
@@ -150,11 +161,10 @@ def run_chunk(config_json: str, chunk: Chunk, threads: int | None = None) -> dic
     params = point_params(cfg, chunk.point)
     pos0, vel0, flips = chunk_launch(cfg, chunk)
     marks, window, traj = _marks(cfg)
-    splitter = cfg.section("splitter")
     pos, vel, status, decided_at = run_batch(
         params, pos0, vel0, t_end=run["t_end"], numerics=numerics, marks=marks, device=run["device"],
         threads=threads, split_flip=flips, early_stop=run["early_stop"], return_decided=True, phase=phase_signs(cfg),
-        split_halfwidth=splitter["halfwidth"] * LAMBDA_F if splitter["enabled"] else 0.0)
+        split_halfwidth=splitter_halfwidth(cfg))
     index = {m: k for k, m in enumerate(marks)}
     w = [index[m] for m in window]
     sample_dt = (window[1] - window[0]) * run["dt"]
@@ -222,6 +232,17 @@ def _alive(pid: int) -> bool:
     except PermissionError:
         return True
     return True
+
+
+def chunk_ensemble(cfg: SweepConfig, chunk: Chunk):
+    """An :class:`hom.engine.Ensemble` at t = 0 of a chunk's runs: the same launch, numerics,
+    phase and beam splitter as the sweep, for stepping them by hand (films, wavefields)."""
+    from hom.engine import Ensemble
+
+    pos, vel, flips = chunk_launch(cfg, chunk)
+    return Ensemble(point_params(cfg, chunk.point), pos, vel, numerics=run_numerics(cfg),
+                    device=cfg.section("run")["device"], phase=phase_signs(cfg), split_flip=flips,
+                    split_halfwidth=splitter_halfwidth(cfg))
 
 
 class PartStore:
@@ -485,7 +506,7 @@ def _run_locked(cfg, out, *, workers, scheduler, resume, progress, threads, comm
     if not (scheduler or workers):
         from hom.engine import device_summary, init_warp
 
-        init_warp(device)  # before the bar: Warp's start-up messages never land inside it
+        init_warp(device)  # compiled once, in the main thread, and before the bar: no start-up text inside it
         if progress:
             sys.stderr.write(f"hom.sweep: {device_summary(device, threads)}\n")
     bar = tqdm(total=total, initial=total - sum(c.size for c in todo), unit="traj", disable=not progress,
@@ -510,9 +531,9 @@ def _run_embedded(config_json, todo, parts, bar, *, threads, device):
     chunk is split over the threads. Either way every chunk's numbers are the same."""
     from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 
-    from hom.engine import default_threads, init_warp
+    from hom.engine import default_threads
 
-    init_warp(device)  # compile once, in the main thread, before any worker thread launches
+    # the kernels were compiled in the main thread already (_run_locked), before any worker thread
     threads = threads or (default_threads() if device == "cpu" else 1)
     if threads == 1 or len(todo) < threads:
         for c in todo:

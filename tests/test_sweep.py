@@ -394,6 +394,13 @@ def test_angle_axis_and_phase(tmp_path, monkeypatch):
     np.testing.assert_allclose(prob.probability.sum("outcome_class"), 1.0)
     rows = dip_table(ds)
     assert {r["angle"] for r in rows} == {60.0, 90.0}
+    from hom.analysis import resimulate
+    from hom.errors import ParameterError
+
+    with pytest.raises(ParameterError, match="angle axis"):  # an angle axis needs the angle's index
+        resimulate(ds, 0, 1, 0)
+    x, _, _ = resimulate(ds, 0, 1, 0, angle=1, every=12.0)
+    np.testing.assert_allclose(x[:, -1], single.x_final.values[0, 1, 0], atol=1e-12)
     assert "angle 60 degrees" in summary_text(ds)
     inphase = open_sweep(sweep.run_sweep(load_preset("tiny"), tmp_path / "in.nc", progress=False))
     assert inphase.attrs["phase"] == "in"
