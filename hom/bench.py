@@ -24,6 +24,9 @@ from hom.engine import Ensemble, Numerics, default_threads, init_warp
 from hom.launch import hom_launch
 from hom.params import PAPER_POINTS, from_bath
 
+#: The bench's droplet stays at the paper's printed d_hat of point C, so timings compare across versions.
+BENCH_D_HAT = 0.13
+
 #: Flops of one history term, counted from kernels/walker.py and kernels/bessel.py, with
 #: sqrt/exp/sin/cos/division counted as 20 flops each: difference and rho^2 (5), sqrt (20), the
 #: alpha_hat factor (exp + 5), weight and accumulation (6), and the Bessel pair -- exact: two
@@ -61,7 +64,7 @@ def _load_reference():
 
 def _launch(n_traj: int):
     # pinned (C = 0.17, a_A = sqrt 2, as in every earlier measurement) so numbers compare across versions
-    bp = from_bath(**PAPER_POINTS["C"], drag=0.17, a_A=math.sqrt(2.0))
+    bp = from_bath(d_hat=BENCH_D_HAT, gamma_ratio=PAPER_POINTS["C"]["gamma_ratio"], drag=0.17, a_A=math.sqrt(2.0))
     p = bp.params
     # 1 lambda_F path difference; start close to the crossing so the droplets interact
     pos, vel = hom_launch(2 * np.pi, p.speed, d_hat=bp.d_hat, seed=0, realisations=np.arange(n_traj))

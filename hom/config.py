@@ -81,6 +81,8 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "phase": Key(str, "in", "", "in, out", "bounce phase of the pair: in phase, or half a Faraday period "
                      "apart (docs/model.md section 5.5)", choices=("in", "out")),
         "jitter": Key(bool, True, "", "true, false", "jitter start points in a disk of diameter d_hat"),
+        "aim": Key(bool, True, "", "true, false", "after the jitter, aim each velocity from its start at the origin "
+                   "(the paper; docs/model.md section 5.1)"),
         "separation": Key(_NUM, 1.2, "lambda_F", "(0, 20]", "parallel experiment: initial distance", 0.0, 20.0),
     },
     "splitter": {
@@ -252,6 +254,30 @@ def _json_default(o):
     raise TypeError(type(o))
 
 
+#: The classifier reads at least this many samples of its window (hom.classify).
+MIN_WINDOW_SAMPLES = 8
+
+
+def window_samples(window: float, sample_every: float, dt: float) -> int:
+    """Samples of the classifier window [T_F M_e] at that spacing and time step (hom.sweep marks)."""
+    every = max(1, int(round(sample_every / dt)))
+    return int(math.floor(window / (every * dt) + 1e-9)) + 1
+
+
+def _require_multiple_of_dt(name: str, value: float, dt: float) -> None:
+    ratio = value / dt
+    if abs(ratio - round(ratio)) > 1e-6 or round(ratio) < 1:
+        raise ConfigError(f"{name} = {value:g} is not allowed; allowed: a positive multiple of run.dt = {dt:g}")
+
+
+def _require_distinct(name: str, values, unit: str) -> None:
+    seen = set()
+    for v in values:
+        if round(float(v), 12) in seen:
+            raise ConfigError(f"{name}: {v:g} {unit} is given twice; allowed: distinct values")
+        seen.add(round(float(v), 12))
+
+
 def resolve(raw: dict) -> SweepConfig:
     """Validate a parsed TOML document and fill in every default."""
     if not isinstance(raw, dict):
@@ -304,12 +330,23 @@ def resolve(raw: dict) -> SweepConfig:
         if tau["stop"] < tau["start"]:
             raise ConfigError(f"tau.stop = {tau['stop']} is out of range; allowed >= tau.start = {tau['start']}")
         tau["resolved"] = np.linspace(tau["start"], tau["stop"], tau["count"]).tolist()
-    run, launch, cls = data["run"], data["launch"], data["classify"]
+    _require_distinct("tau", tau["resolved"], "lambda_F")
+    if isinstance(data["launch"]["angle_deg"], list):
+        _require_distinct("launch.angle_deg", data["launch"]["angle_deg"], "degree")
+    run, launch, cls, out = data["run"], data["launch"], data["classify"], data["output"]
     if not (run["device"] == "cpu" or run["device"].startswith("cuda")):
         raise ConfigError(f"run.device = {run['device']!r} is not allowed; allowed: cpu, cuda:N")
     n_steps = run["t_end"] / run["dt"]
     if abs(n_steps - round(n_steps)) > 1e-6:
         raise ConfigError(f"run.t_end = {run['t_end']} must be a multiple of run.dt = {run['dt']}")
+    samples = window_samples(cls["window"], cls["sample_every"], run["dt"])
+    if samples < MIN_WINDOW_SAMPLES:
+        raise ConfigError(f"classify.window = {cls['window']:g} sampled every classify.sample_every = "
+                          f"{cls['sample_every']:g} at run.dt = {run['dt']:g} gives {samples} samples; allowed "
+                          f">= {MIN_WINDOW_SAMPLES} (a longer window, or a finer sample_every and dt)")
+    _require_multiple_of_dt("classify.sample_every", cls["sample_every"], run["dt"])
+    if out["save_trajectories"]:
+        _require_multiple_of_dt("output.trajectory_every", out["trajectory_every"], run["dt"])
     if cls["window"] > run["t_end"]:
         raise ConfigError(f"classify.window = {cls['window']} is out of range; allowed (0, t_end = {run['t_end']}]")
     if cls["sample_every"] > cls["window"] / 8:

@@ -20,6 +20,7 @@ import warp as wp
 import xarray as xr
 from scipy import special
 
+from hom import early_stop as early_stop_rule
 from hom.errors import ParameterError
 from hom.params import ModelParams
 from hom.quadrature import HistoryPlan, auto_tiers, history_plan
@@ -40,16 +41,6 @@ BESSEL_TABLE_RANGE = 512.0  # [1/k_F]; beyond it the exact functions are used
 DEFAULT_HISTORY = 20.0
 #: A trajectory faster than this many free speeds (or NaN) is marked diverged and frozen.
 SPEED_LIMIT_FACTOR = 20.0
-#: Early stop of decided pairs (docs/model.md section 5.3): a pair is checked every
-#: STOP_CHECK_EVERY [T_F M_e]; it stops stepping once it is at least STOP_MIN_DISTANCE [1/k_F]
-#: apart (twice the classifier's unbound separation) and receding so fast that the largest
-#: heading change its partner's wave can still force is below STOP_MAX_TURN [rad]: half of the
-#: pi/4 that each of two walkers leaving at right angles must turn before they can approach again.
-STOP_CHECK_EVERY = 5.0
-STOP_MIN_DISTANCE = 60.0
-STOP_MAX_TURN = math.pi / 8.0
-#: sup over x > 0 of sqrt(x) |J_1(x)| and sqrt(x) |J_0(x)| is below this (tests/test_engine.py)
-BESSEL_ENVELOPE = 0.83
 #: Internal status of a stopped (decided) trajectory; reported as ok with its ``decided_at``.
 STATUS_DECIDED = 2
 
@@ -337,35 +328,6 @@ def record_schedule(t_end: float, dt: float, record_every: float):
     return n_total, marks
 
 
-def partner_turn_bound(pos: np.ndarray, vel: np.ndarray, params: ModelParams) -> np.ndarray:
-    """Estimated largest heading change [rad] the partner's wave can still force on a receding
-    pair (docs/model.md section 5.3; an estimate checked on data, not a proof).
-
-    pos, vel [trajectory, 2, 2]. With d the separation and w = d' > 0 the recession speed, the
-    partner's wave at the droplet has the envelope A(d) = beta B / sqrt(d) / sqrt(1 + V^2)
-    (|J_1|, |J_0| <= B / sqrt(x); the history integral of a source receding at speed V divides
-    it by sqrt(1 + V^2); spatial damping only lowers it) and oscillates with period 2 pi in d.
-    An alternating integral with a decreasing envelope is at most twice its first lobe, so
-    over the whole future the sideways impulse is at most 2 A(d) / w and the heading turns by
-    at most 2 A(d) / (V w). Infinite for a pair that is not receding.
-    """
-    rel = pos[:, 1] - pos[:, 0]
-    d = np.linalg.norm(rel, axis=-1)
-    w = np.einsum("ni,ni->n", rel, vel[:, 1] - vel[:, 0]) / np.maximum(d, 1e-300)
-    speed = max(params.speed, 1e-12)
-    envelope = params.beta * BESSEL_ENVELOPE / np.sqrt(np.maximum(d, 1e-300)) / math.sqrt(1.0 + speed * speed)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(w > 0, 2.0 * envelope / (speed * w), np.inf)
-
-
-def decided(pos: np.ndarray, vel: np.ndarray, params: ModelParams) -> np.ndarray:
-    """Pairs [trajectory] that can no longer rebind: far apart and receding for good."""
-    if pos.shape[1] != 2:
-        return np.zeros(pos.shape[0], dtype=bool)
-    d = np.linalg.norm(pos[:, 1] - pos[:, 0], axis=-1)
-    return (d >= STOP_MIN_DISTANCE) & (partner_turn_bound(pos, vel, params) < STOP_MAX_TURN)
-
-
 def _run_shard(params, positions, velocities, numerics, device, marks, split_flip, split_halfwidth, early_stop,
                phase):
     ens = Ensemble(params, positions, velocities, numerics=numerics, device=device,
@@ -377,7 +339,7 @@ def _run_shard(params, positions, velocities, numerics, device, marks, split_fli
     decided_step = np.full(n_traj, -1, dtype=np.int64)
     checks = set()
     if early_stop:
-        every = max(1, int(round(STOP_CHECK_EVERY / numerics.dt)))
+        every = max(1, int(round(early_stop_rule.STOP_CHECK_EVERY / numerics.dt)))
         checks = set(range(every, marks[-1], every))
     record = {m: k for k, m in enumerate(marks)}
     done = 0
@@ -389,7 +351,9 @@ def _run_shard(params, positions, velocities, numerics, device, marks, split_fli
             done = step
         pos, vel, status = ens.state()
         if step in checks:
-            new = (decided_step < 0) & (status == 0) & decided(pos, vel, params)
+            split_done = ens.split_done.numpy() if split_halfwidth > 0.0 else None
+            new = (decided_step < 0) & (status == 0) & early_stop_rule.decided(
+                pos, vel, params, history=numerics.history, split_done=split_done, split_halfwidth=split_halfwidth)
             if np.any(new):
                 decided_step[new] = step
                 status[new] = STATUS_DECIDED
@@ -429,8 +393,9 @@ def run_batch(
     """Integrate a batch; return positions, velocities [trajectory, droplet, record, 2], status
     (and, with ``return_decided``, decided_at [trajectory] in T_F M_e, NaN if never stopped).
 
-    With ``early_stop`` a pair that can no longer rebind (:func:`decided`) stops stepping; its
-    records after that continue it as two straight free walkers. On the CPU the batch is split
+    With ``early_stop`` a pair that can no longer rebind (:func:`hom.early_stop.decided`) stops
+    stepping; its records after that continue it as two straight free walkers. Where the bound
+    does not cover the parameters (:func:`hom.early_stop.covers`) nothing stops. On the CPU the batch is split
     into ``threads`` contiguous shards stepped concurrently (Warp releases the GIL during a CPU
     launch). Shards share nothing, so the result is bit-identical for any thread count.
     """

@@ -15,3 +15,7 @@ class ConfigError(HomError, ValueError):
 
 class DatasetError(HomError, ValueError):
     """A netCDF file that is unreadable, corrupt or not a hom sweep."""
+
+
+class StorageError(HomError, OSError):
+    """An output that cannot be written (full disk, vanished folder); finished parts are kept."""

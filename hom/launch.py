@@ -2,8 +2,10 @@
 
 Droplet 1 starts at distance r1 from the origin, droplet 2 at r2 = r1 - tau, both below the
 x-axis on lines at +-angle/2 to the y-axis, walking at the free speed V straight at the origin.
-Each start point is jittered uniformly in a disk of diameter d_hat * lambda_F = 2 pi d_hat.
-Lengths in 1/k_F. The jitter of a realisation depends only on (seed, global realisation index),
+Each start point is jittered uniformly in a disk of diameter d_hat * lambda_F = 2 pi d_hat and,
+as the paper states ("the initial velocities have constant magnitude V and are always oriented
+toward the origin"), each droplet's velocity is then aimed from its own start point at the
+origin, so its straight past lies on that line too. Lengths in 1/k_F. The jitter of a realisation depends only on (seed, global realisation index),
 so any split of a sweep into chunks draws the same numbers.
 """
 
@@ -52,6 +54,14 @@ def disk_jitter(seed: int, index: np.ndarray, n_droplets: int, diameter: float) 
     return out
 
 
+def aimed_at_origin(positions: np.ndarray, speed: float) -> np.ndarray:
+    """Velocities [..., 2] of magnitude ``speed`` pointing from each position [..., 2] at the origin."""
+    norm = np.linalg.norm(positions, axis=-1, keepdims=True)
+    if np.any(norm == 0.0):
+        raise ParameterError("a start point lies at the origin: no direction to aim at; allowed r2 = r1 - tau > d_hat lambda_F / 2")
+    return -speed * positions / norm
+
+
 def hom_launch(
     tau: float,
     speed: float,
@@ -62,11 +72,14 @@ def hom_launch(
     r1: float = R1,
     angle_deg: float = 90.0,
     jitter: bool = True,
+    aim: bool = True,
 ):
     """Positions and velocities [realisation, droplet, 2] for one tau [1/k_F].
 
     ``realisations`` are global realisation indices; jitter is drawn per (seed, index, tau-free),
     so the same index gets the same jitter at every tau (common random numbers across the curve).
+    aim: after the jitter, point each velocity from its start at the origin (the paper); False
+    keeps the nominal direction of the unjittered path (hom before it followed the paper here).
     """
     pos, vel = nominal_launch(tau, speed, r1=r1, angle_deg=angle_deg)
     realisations = np.atleast_1d(realisations)
@@ -75,4 +88,6 @@ def hom_launch(
     velocities = np.broadcast_to(vel, (n, 2, 2)).copy()
     if jitter:
         positions += disk_jitter(seed, realisations, 2, TWO_PI * d_hat)
+        if aim:
+            velocities = aimed_at_origin(positions, speed)
     return positions, velocities

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import enum
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -93,6 +94,37 @@ def walking_threshold(alpha_hat: float = 0.0, memory: float = math.inf) -> float
     # int_0^inf z e^{-z} / (z + eps) dz = 1 - eps e^{eps} E1(eps)
     tail = 1.0 - eps * math.exp(eps) * special.exp1(eps)
     return 1.0 / (0.5 + 2.0 * alpha_hat * tail)
+
+
+def sideways_mass(params: "ModelParams") -> float:
+    """Sideways effective mass M [T_F M_e] of a free walker: kappa plus the wave's added mass.
+
+    A steady sideways force F turns a walker of speed V at the rate F / (M V) (a wide circle
+    at linear order). The chord to the past point at lag z is tilted by Omega z / 2 from the
+    heading, so the wave adds (1/V) int_0^inf (z/2) f(Vz, z) e^-z dz, where f(rho, z) =
+    beta [J1(rho) + 2 alpha_hat rho J0(rho) / (z + eps)] exp(-alpha_hat rho^2 / (z + eps)) is the
+    force along the chord: at alpha_hat = 0 that is beta / (2 (1 + V^2)^(3/2)) (docs/model.md 5.3).
+    NaN for a droplet that does not walk.
+    """
+    v = params.speed
+    if v <= 0.0:
+        return math.nan
+    return _cached_mass(params.kappa, params.beta, params.alpha_hat, params.memory, v)
+
+
+@functools.lru_cache(maxsize=256)
+def _cached_mass(kappa: float, beta: float, alpha_hat: float, memory: float, v: float) -> float:
+    if alpha_hat == 0.0:
+        return kappa + beta / (2.0 * (1.0 + v * v) ** 1.5)
+    eps = 1.0 / memory
+
+    def integrand(z):
+        rho = v * z
+        decay = math.exp(-alpha_hat * rho * rho / (z + eps) - z)
+        return 0.5 * z * (special.j1(rho) + 2.0 * alpha_hat * rho * special.j0(rho) / (z + eps)) * decay
+
+    value, _ = integrate.quad(integrand, 0.0, 60.0, limit=400, epsabs=1e-13, epsrel=1e-12)
+    return kappa + beta * value / v
 
 
 @dataclass(frozen=True)
@@ -299,27 +331,35 @@ def from_bath(
     )
 
 
-#: The paper's six parameter points (panels a-f of its dip figure); C is not stated there.
+#: The paper's six parameter points (panels a-f of its dip figure), on its diameter curves: the
+#: d_hat it prints are d / lambda_F rounded to two digits (0.9 / 4.75 = 0.1895 -> 0.19, 1.0 / 4.75
+#: = 0.2105 -> 0.21, 0.6 / 4.75 = 0.1263 -> 0.13), so a point is defined by its diameter and Gamma.
+#: C is not stated there.
 PAPER_POINTS: dict[str, dict[str, float]] = {
-    "A": {"d_hat": 0.19, "gamma_ratio": 0.86},
-    "B": {"d_hat": 0.21, "gamma_ratio": 0.77},
-    "C": {"d_hat": 0.13, "gamma_ratio": 0.88},
-    "D": {"d_hat": 0.21, "gamma_ratio": 0.88},
-    "E": {"d_hat": 0.19, "gamma_ratio": 0.85},
-    "F": {"d_hat": 0.19, "gamma_ratio": 0.90},
+    "A": {"diameter_mm": 0.9, "gamma_ratio": 0.86},
+    "B": {"diameter_mm": 1.0, "gamma_ratio": 0.77},
+    "C": {"diameter_mm": 0.6, "gamma_ratio": 0.88},
+    "D": {"diameter_mm": 1.0, "gamma_ratio": 0.88},
+    "E": {"diameter_mm": 0.9, "gamma_ratio": 0.85},
+    "F": {"diameter_mm": 0.9, "gamma_ratio": 0.90},
 }
+#: The d_hat the paper prints for each point (two digits), for labels and for comparison only.
+PAPER_PRINTED_D_HAT = {"A": 0.19, "B": 0.21, "C": 0.13, "D": 0.21, "E": 0.19, "F": 0.19}
 
 
-def paper_table(drags=(0.17, 0.33), a_As=(math.sqrt(2.0), 1.7)) -> list[dict]:
-    """kappa, beta, alpha_hat, M_e and V at the paper's points for each (C, a_A)."""
+def paper_table(drags=(0.17, 0.33), a_As=(math.sqrt(2.0), 1.7), *, printed_d_hat: bool = False) -> list[dict]:
+    """kappa, beta, alpha_hat, M_e and V at the paper's points for each (C, a_A); with
+    ``printed_d_hat`` at the paper's rounded d_hat instead of its diameters (for comparison)."""
     rows = []
     for name, point in PAPER_POINTS.items():
+        size = {"d_hat": PAPER_PRINTED_D_HAT[name]} if printed_d_hat else {"diameter_mm": point["diameter_mm"]}
         for drag in drags:
             for a_A in a_As:
-                bp = from_bath(**point, drag=drag, a_A=a_A)
+                bp = from_bath(**size, gamma_ratio=point["gamma_ratio"], drag=drag, a_A=a_A)
                 p = bp.params
                 rows.append(
-                    dict(point=name, **point, drag=drag, a_A=a_A, kappa=p.kappa, beta=p.beta,
+                    dict(point=name, d_hat=bp.d_hat, diameter_mm=bp.diameter_mm, gamma_ratio=point["gamma_ratio"],
+                         drag=drag, a_A=a_A, kappa=p.kappa, beta=p.beta,
                          alpha_hat=p.alpha_hat, memory=p.memory, speed=p.speed)
                 )
     return rows
@@ -328,7 +368,7 @@ def paper_table(drags=(0.17, 0.33), a_As=(math.sqrt(2.0), 1.7)) -> list[dict]:
 if __name__ == "__main__":  # pragma: no cover - prints the README table
     for r in paper_table():
         print(
-            f"| {r['point']} | {r['d_hat']} | {r['gamma_ratio']} | {r['drag']} | {r['a_A']:.4f} | "
+            f"| {r['point']} | {r['d_hat']:.4f} | {r['gamma_ratio']} | {r['drag']} | {r['a_A']:.4f} | "
             f"{r['kappa']:.3f} | {r['beta']:.3f} | {r['alpha_hat']:.5f} | {r['memory']:.3f} | "
             f"{r['speed']:.4f} |"
         )

@@ -9,6 +9,7 @@ missing, and the final netCDF is written atomically (temporary file, then rename
 from __future__ import annotations
 
 import argparse
+import contextlib
 import datetime as _dt
 import functools
 import hashlib
@@ -29,7 +30,7 @@ from hom import __version__
 from hom.classify import classify, flag_attrs
 from hom.cf import LENGTH, MODEL_UNITS, SPEED, TIME, WAVELENGTH, model_attrs
 from hom.config import LAMBDA_F, SweepConfig, load, load_preset, preset_names
-from hom.errors import ConfigError, HomError, ParameterError
+from hom.errors import ConfigError, HomError, ParameterError, StorageError
 from hom.params import ModelParams
 
 #: The paper hom follows. A journal reference could not be checked here, so only the arXiv one.
@@ -102,6 +103,16 @@ def run_numerics(cfg: SweepConfig):
     return Numerics(dt=run["dt"], history=run["history"], tiers=run["tiers"], tol=run["tol"], bessel=run["bessel"])
 
 
+def early_stop_notes(cfg: SweepConfig) -> list[str]:
+    """One line naming the points where the early stop's bound does not hold (it is off there)."""
+    from hom.early_stop import covers
+
+    if not cfg.section("run")["early_stop"]:
+        return []
+    off = [f"{p['name']} ({why})" for k, p in enumerate(cfg.points) if (why := covers(point_params(cfg, k)))]
+    return [f"early stop off at {len(off)} point(s), where its bound does not hold: " + "; ".join(off)] if off else []
+
+
 def _rng(seed: int, index: int, stream: int) -> np.random.Generator:
     return np.random.default_rng([int(seed), int(index), int(stream)])
 
@@ -124,7 +135,8 @@ def chunk_launch(cfg: SweepConfig, chunk: Chunk):
     else:
         tau = cfg.taus[chunk.tau] * LAMBDA_F
         pos, vel = hom_launch(tau, speed, d_hat=point["d_hat"], seed=seed, realisations=index,
-                              r1=launch["r1"], angle_deg=chunk_angle(cfg, chunk), jitter=launch["jitter"])
+                              r1=launch["r1"], angle_deg=chunk_angle(cfg, chunk), jitter=launch["jitter"],
+                              aim=launch["aim"])
     flips = np.zeros((index.size, 2), dtype=np.int32)
     if cfg.section("splitter")["enabled"]:
         for k, g in enumerate(index):
@@ -266,8 +278,11 @@ class PartStore:
                 raise ConfigError(f"--resume: {self.dir} was made with a different config; "
                                   "use the same config and seed, or delete that folder")
             return
-        self.dir.mkdir(parents=True)
-        _atomic_write_text(manifest, json.dumps({"config_sha256": self.digest}))
+        try:
+            self.dir.mkdir(parents=True)
+            _atomic_write_text(manifest, json.dumps({"config_sha256": self.digest}))
+        except OSError as exc:
+            raise storage_error(self.dir, exc) from None
 
     def path(self, chunk: Chunk) -> Path:
         return self.dir / f"{chunk.key}.npz"
@@ -289,10 +304,18 @@ class PartStore:
         return sound
 
     def save(self, chunk: Chunk, result: dict) -> None:
-        fd, tmp = tempfile.mkstemp(dir=self.dir, suffix=".tmp")
-        with os.fdopen(fd, "wb") as fh:
-            np.savez(fh, **result)
-        os.replace(tmp, self.path(chunk))
+        """Store a finished chunk atomically; a full disk or a vanished folder is a StorageError."""
+        tmp = None
+        try:
+            fd, tmp = tempfile.mkstemp(dir=self.dir, suffix=".tmp")
+            with os.fdopen(fd, "wb") as fh:
+                np.savez(fh, **result)
+            os.replace(tmp, self.path(chunk))
+        except OSError as exc:
+            if tmp is not None:
+                with contextlib.suppress(OSError):
+                    os.remove(tmp)
+            raise storage_error(self.dir, exc) from None
 
     def load(self, chunk: Chunk) -> dict:
         with np.load(self.path(chunk)) as data:
@@ -300,6 +323,13 @@ class PartStore:
 
     def remove(self) -> None:
         shutil.rmtree(self.dir, ignore_errors=True)
+
+
+def storage_error(path: Path, exc: OSError) -> StorageError:
+    """One line for an output that cannot be written: the path, the cause and what to do."""
+    why = exc.strerror or exc.__class__.__name__
+    return StorageError(f"cannot write {str(path)!r} ({why}); finished parts are kept: free space or restore "
+                        f"the folder, then rerun with --resume")
 
 
 def _atomic_write_text(path: Path, text: str) -> None:
@@ -451,17 +481,22 @@ def write_netcdf(ds: xr.Dataset, out: Path) -> None:
     for name, var in ds.variables.items():  # text as fixed-width char arrays: any CF reader takes them
         if var.dtype.kind in "OU":
             encoding[name] = {"dtype": "S1"}
-    fd, tmp = tempfile.mkstemp(dir=out.parent if str(out.parent) else ".", suffix=".nc.tmp")
-    os.close(fd)
+    try:
+        fd, tmp = tempfile.mkstemp(dir=out.parent if str(out.parent) else ".", suffix=".nc.tmp")
+        os.close(fd)
+    except OSError as exc:
+        raise storage_error(out, exc) from None
     try:
         ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600 files; a shared dataset is readable
         os.replace(tmp, out)
-    except BaseException:
-        if os.path.exists(tmp):
+    except BaseException as exc:
+        with contextlib.suppress(OSError):
             os.remove(tmp)
+        if isinstance(exc, OSError):
+            raise storage_error(out, exc) from None
         raise
 
 
@@ -509,6 +544,8 @@ def _run_locked(cfg, out, *, workers, scheduler, resume, progress, threads, comm
         init_warp(device)  # compiled once, in the main thread, and before the bar: no start-up text inside it
         if progress:
             sys.stderr.write(f"hom.sweep: {device_summary(device, threads)}\n")
+    for note in early_stop_notes(cfg):
+        sys.stderr.write(f"hom.sweep: {note}\n")
     bar = tqdm(total=total, initial=total - sum(c.size for c in todo), unit="traj", disable=not progress,
                desc=out.name, smoothing=0.1, dynamic_ncols=True, file=sys.stderr)
     config_json = cfg.to_json()

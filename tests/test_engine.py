@@ -157,45 +157,6 @@ def test_wavefield_of_a_steady_walker_matches_quadrature(point_c):
             assert h[iy, ix] == pytest.approx(ref, abs=1e-7)
 
 
-def test_bessel_envelope_bounds_j0_and_j1():
-    """The early-stop bound uses |J_n(x)| <= B / sqrt(x) (n = 0, 1) with B = BESSEL_ENVELOPE."""
-    from scipy import special
-
-    from hom.engine import BESSEL_ENVELOPE
-
-    x = np.linspace(1e-6, 2000.0, 2_000_001)
-    for jn in (special.j0, special.j1):
-        assert np.max(np.sqrt(x) * np.abs(jn(x))) < BESSEL_ENVELOPE
-    assert np.max(np.sqrt(x) * np.abs(special.j1(x))) > 0.82  # the bound is not slack
-
-
-def _receding_pair(p, d0):
-    """Two free walkers d0 apart leaving each other at right angles."""
-    s = p.speed / np.sqrt(2.0)
-    pos = np.array([[[-d0 / 2, d0 / 2], [d0 / 2, d0 / 2]]])
-    vel = np.array([[[-s, s], [s, s]]])
-    return pos, vel
-
-
-def test_receding_pair_stops_and_continues_straight():
-    from hom.engine import STOP_MIN_DISTANCE, Numerics, decided, run_batch
-
-    p = ModelParams(kappa=0.9, beta=3.4, alpha_hat=0.0017, memory=6.07)
-    pos, vel = _receding_pair(p, 70.0)
-    assert decided(pos, vel, p).tolist() == [True]
-    assert decided(pos, -vel, p).tolist() == [False]  # approaching: never stopped
-    near, _ = _receding_pair(p, STOP_MIN_DISTANCE - 1.0)
-    assert decided(near, vel, p).tolist() == [False]
-    marks = [0, 160, 320, 480]
-    kw = dict(t_end=30.0, numerics=Numerics(), marks=marks, threads=1)
-    full = run_batch(p, pos, vel, **kw, return_decided=True)
-    stop = run_batch(p, pos, vel, **kw, early_stop=True, return_decided=True)
-    assert np.isnan(full[3][0]) and stop[3][0] == pytest.approx(5.0)
-    # the straight continuation stays within a small fraction of lambda_F of the integrated path
-    np.testing.assert_allclose(stop[0], full[0], atol=0.05)
-    assert stop[2].tolist() == [0]
-
-
 def test_early_stop_leaves_outcomes_of_a_small_sweep_unchanged(tmp_path):
     from hom import sweep
     from hom.analysis import open_sweep

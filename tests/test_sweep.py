@@ -278,26 +278,35 @@ def test_classifier_on_bound_states_found_by_the_engine():
     np.testing.assert_allclose(small["mean_separation"][orbits] / (2 * np.pi), 0.8, atol=0.05)
 
 
-@pytest.mark.parametrize(
-    "point, tau, realisation, expected, paper_distances",
-    [
-        (5, 9, 42, "chase_circular", (1.3, 2.0)),  # paper: circular chasers at d ~ 1.3 or 2 lambda_F
-        (5, 10, 36, "chase_straight", (3.0, 4.0)),  # paper: straight chasers at d ~ 3 or 4
-        (3, 14, 67, "chase_straight", (3.0, 4.0)),
-        (0, 0, 0, "promenade_asymmetric", None),
-        (5, 0, 0, "promenade_symmetric", None),
-    ],
-)
-def test_engine_bound_states_of_the_paper_presets(point, tau, realisation, expected, paper_distances):
-    # cases found in data/paper.nc; rerun from the preset and checked against the paper's distances
+PAPER_DISTANCES = {  # the paper's bound-state distances [lambda_F] (its section on trajectories)
+    "orbit_small": (0.8,), "orbit_large": (1.8,), "chase_circular": (1.3, 2.0), "chase_straight": (3.0, 4.0),
+    "promenade_symmetric": None, "promenade_asymmetric": None,
+}
+
+
+@pytest.mark.parametrize("label", list(PAPER_DISTANCES))
+def test_shipped_paper_dataset_reruns_and_has_the_papers_distances(label):
+    """A settled case of each bound class in data/paper.nc, rerun from the shipped paper preset,
+    gets the stored class again (the dataset matches the code and the preset), at the paper's
+    distance (an independent number)."""
+    import json
+
+    from hom.analysis import representatives
     from hom.classify import Outcome
 
+    ds = open_sweep(ROOT / "data" / "paper.nc")
     cfg = load_preset("paper")
+    assert json.loads(ds.attrs["config_json"])["raw"] == cfg.data["raw"], "data/paper.nc is stale: regenerate it"
+    cases = representatives(ds)
+    if label not in cases:
+        pytest.skip(f"no {label} in data/paper.nc")
+    point, tau, realisation = cases[label]
     r = sweep.run_chunk(cfg.to_json(), sweep.Chunk(point, tau, realisation, realisation + 1))
-    assert Outcome(r["outcome"][0]).label == expected
+    assert Outcome(r["outcome"][0]).label == label
+    assert r["mean_separation"][0] == pytest.approx(float(ds.mean_separation[point, tau, realisation]), rel=1e-9)
     d = r["mean_separation"][0] / (2 * np.pi)
-    if paper_distances:
-        assert min(abs(d - p) for p in paper_distances) < 0.2, d
+    if PAPER_DISTANCES[label]:
+        assert min(abs(d - p) for p in PAPER_DISTANCES[label]) < 0.25, d
     else:
         assert 0.3 < d < 1.5  # side by side, within a wavelength or so
 

@@ -1,11 +1,11 @@
-"""Write the presets that use the calibrated constants (issue 9, item 3): paper, point_A ... point_F,
-quick, splitter, out_of_phase and angles (issue 12), and parameter_space / parallel.
+"""Write the presets that use the calibrated constants: paper, point_A ... point_F, quick,
+splitter, out_of_phase, angles, parameter_space and parallel.
 
-The constants come from the calibration's decision rule applied to the fine pass
-(``data/calibration_fine.nc``; hom.analysis.choose_constants): one a_A for all points, C per
-point, the growth-rate alpha. Run after the calibration:
+The constants come from the calibration's decision rule (hom.calibration.choose) applied to the
+finalists (``data/calibration_final.nc``) with the coarse pass's choice (``data/calibration.nc``)
+for ties: one a_A for all points, C per point, the growth-rate alpha. Run after the calibration:
 
-    python tools/make_presets.py data/calibration_fine.nc
+    python tools/make_presets.py data/calibration.nc data/calibration_final.nc
 """
 
 import math
@@ -14,7 +14,8 @@ import sys
 
 import numpy as np
 
-import hom.analysis as analysis
+from hom import calibration
+from hom.analysis import open_sweep
 from hom.params import PAPER_POINTS, from_bath
 
 PRESETS = pathlib.Path(__file__).resolve().parents[1] / "data" / "presets"
@@ -27,7 +28,7 @@ PARALLEL_BETA = np.round(np.linspace(2.5, 24.0, 20), 4).tolist()
 
 def point_block(name, letter, drag, a_A):
     pt = PAPER_POINTS[letter]
-    return ["[[points]]", f'name = "{name}"', f"d_hat = {pt['d_hat']}", f"gamma_ratio = {pt['gamma_ratio']}",
+    return ["[[points]]", f'name = "{name}"', f"diameter_mm = {pt['diameter_mm']}", f"gamma_ratio = {pt['gamma_ratio']}",
             f"drag = {drag}", f"a_A = {a_A!r}", 'alpha_model = "growth_rate"', ""]
 
 
@@ -47,18 +48,19 @@ def gamma_for_beta(diameter, drag, beta, a_A):
     return 1.0 - (1.0 - g0) * math.sqrt(b0 / beta)
 
 
-def main(path):
-    choice = analysis.choose_constants(analysis.calibration_table(analysis.open_sweep(path)))
+def main(coarse_path, final_path):
+    coarse_choice, _ = calibration.finalists(calibration.score_table(open_sweep(coarse_path)))
+    choice = calibration.choose(calibration.score_table(open_sweep(final_path)), coarse_choice)
     a_A = float(choice["a_A"])
     drags = {letter: p["drag"] for letter, p in choice["points"].items()}
-    why = (f"# Constants from the calibration (data/calibration.nc coarse pass, {pathlib.Path(path).name} fine pass;\n"
-           f"# hom.analysis.choose_constants; README \"The calibration\"): a_A = {a_A:g} and the growth-rate\n"
+    why = (f"# Constants from the calibration ({pathlib.Path(coarse_path).name} coarse pass, {pathlib.Path(final_path).name}\n"
+           f"# finalists; hom.calibration; README \"The calibration\"): a_A = {a_A:g} and the growth-rate\n"
            f"# alpha for all points, C per point.")
     body = []
     for letter in sorted(drags):
         p = choice["points"][letter]
-        body += [f"# {letter}: C = {drags[letter]} (score {p['total']:.2f}: classes {', '.join(p['classes_seen']) or 'none'};"
-                 f" dips {p['dip_taus']})"]
+        body += [f"# {letter}: C = {drags[letter]} (score {p['score']:.3f} +- {p['error']:.3f}; over the other C by "
+                 f"{p['drag_margin_sigma']:.1f} sigma)"]
         body += point_block(letter, letter, drags[letter], a_A)
     write("paper", ["# The paper's dip figure: points A-F, tau from 0 to 18/2pi lambda_F in 19 steps, 90 realisations,",
                     "# t = 250 (docs/model.md sections 5 and 7).", why,
@@ -69,7 +71,7 @@ def main(path):
                            "[launch]", 'phase = "out"', "", *run_block(90)])
     for letter in sorted(drags):
         pt = PAPER_POINTS[letter]
-        write(f"point_{letter}", [f"# The paper's point {letter}: d_hat = {pt['d_hat']}, Gamma = {pt['gamma_ratio']}.", why,
+        write(f"point_{letter}", [f"# The paper's point {letter}: d = {pt['diameter_mm']} mm, Gamma = {pt['gamma_ratio']}.", why,
                                   f'title = "hom: paper point {letter}"', "seed = 1", "",
                                   *point_block(letter, letter, drags[letter], a_A), *TAU, *run_block(90)])
     write("quick", ["# The main job on small defaults: point C, where the paper finds two orbiting dips, over the",
@@ -112,4 +114,4 @@ def main(path):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else "data/calibration_fine.nc")
+    main(*(sys.argv[1:3] if len(sys.argv) > 2 else ("data/calibration.nc", "data/calibration_final.nc")))
