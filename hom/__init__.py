@@ -1,28 +1,21 @@
 """hom: two walking droplets launched at each other, on NVIDIA Warp.
 
-Host code: parameters (hom.params), launch geometry (hom.launch), ensemble stepping
-(hom.engine), classification (hom.classify), sweeps (hom.sweep), analysis (hom.analysis)
-and plots (hom.plots). Warp device code lives in the top-level ``kernels`` package.
+Data flows one way: config (hom.config) -> plan (hom.plan) -> engine (hom.engine, on the Warp
+kernels of hom.kernels) -> store (hom.store) -> analysis (hom.analysis) -> plots (hom.plots).
+hom.runner runs a sweep; hom.rerun steps stored realisations again; hom.cli is the ``hom``
+command. ``hom.simulate``, ``hom.Ensemble``, ``hom.Numerics``, ``hom.ModelParams`` and
+``hom.from_bath`` are loaded on first use, so ``import hom`` does not load Warp.
 """
 
 __version__ = "0.1.0"
 
+_LAZY = {"simulate": "hom.engine", "Ensemble": "hom.engine", "Numerics": "hom.numerics",
+         "ModelParams": "hom.params", "from_bath": "hom.params"}
 
-def __getattr__(name):  # light imports: ``hom.simulate`` etc. without loading Warp up front
-    if name in ("simulate", "Ensemble", "Numerics"):
-        from hom import engine
 
-        return getattr(engine, name)
-    if name in ("ModelParams", "from_bath"):
-        from hom import params
+def __getattr__(name):
+    import importlib
 
-        return getattr(params, name)
-    if name == "classify":
-        from hom.classify import classify
-
-        return classify
-    if name in ("launch", "params", "engine", "analysis", "plots", "sweep", "config"):
-        import importlib
-
-        return importlib.import_module(f"hom.{name}")
-    raise AttributeError(name)
+    if name in _LAZY:
+        return getattr(importlib.import_module(_LAZY[name]), name)
+    raise AttributeError(f"module 'hom' has no attribute {name!r}")

@@ -1,3 +1,3 @@
-from hom.sweep import main
+from hom.cli import main
 
 raise SystemExit(main())

@@ -1,44 +1,22 @@
-"""Analysis of sweep datasets: class probabilities, HOM dips, widths and visibilities.
+"""Analysis of sweep datasets: class probabilities, HOM dips, widths and visibilities, the
+paper's marker rule, paired comparisons, and the numbers the figures draw.
 
-Everything takes the Dataset written by ``python -m hom.sweep`` (open it with :func:`open_sweep`).
+Everything takes the Dataset written by ``hom sweep`` (open it with :func:`open_sweep`).
 """
 
 from __future__ import annotations
-
-import json
-from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
 from hom.classify import Outcome
 from hom.errors import DatasetError
+from hom.store import config_of, open_sweep
+
+__all__ = ["open_sweep", "config_of", "probabilities", "find_dips", "dip_table", "classes_seen", "representatives",
+           "compare_sweeps", "summary_text", "comoving_offsets", "unbinding_grid", "wilson_interval"]
 
 CLASSES = [o.label for o in Outcome]
-
-
-def open_sweep(path) -> xr.Dataset:
-    """Open a hom sweep netCDF; a missing, corrupt or foreign file is a one-line DatasetError."""
-    path = Path(path)
-    if not path.exists():
-        raise DatasetError(f"{str(path)!r}: no such file")
-    try:
-        ds = xr.open_dataset(path, engine="netcdf4")
-        ds.load()
-        ds.close()
-    except Exception as exc:  # netCDF4 raises OSError, ValueError, RuntimeError ... on bad files
-        raise DatasetError(f"{str(path)!r} is not a readable netCDF file ({exc.__class__.__name__})") from None
-    missing = [k for k in ("hom_version", "config_json") if k not in ds.attrs]
-    if missing or "outcome" not in ds or "flag_meanings" not in ds["outcome"].attrs:
-        raise DatasetError(f"{str(path)!r} is not a hom sweep (no {', '.join(missing) or 'outcome flags'})")
-    meanings = ds["outcome"].attrs["flag_meanings"].split()
-    if meanings != CLASSES:
-        raise DatasetError(f"{str(path)!r}: outcome classes {meanings} differ from this hom's {CLASSES}")
-    return ds
-
-
-def config_of(ds: xr.Dataset) -> dict:
-    return json.loads(ds.attrs["config_json"])
 
 
 def wilson_interval(k, n, z: float = 1.0):
@@ -225,245 +203,65 @@ def representatives(ds: xr.Dataset, *, include_unresolved: bool = False) -> dict
     return out
 
 
-def resimulate(ds: xr.Dataset, point: int, tau: int, realisation: int, *, every: float = 0.5,
-               angle: int = -1, full: bool = False):
-    """Rerun one realisation of a sweep from its recorded config, keeping the whole trajectory.
+def compare_sweeps(a: xr.Dataset, b: xr.Dataset) -> dict:
+    """Two paired sweeps (same config and seed, e.g. before and after a change) outcome by outcome
+    and class by class: runs, outcomes that differ, the largest |P_a - P_b| and that over its
+    binomial error (errors of the two added in quadrature), overall and per point."""
+    pa, pb = probabilities(a), probabilities(b)
+    dp = np.abs(pa.probability - pb.probability)
+    sigma = np.sqrt(pa.error**2 + pb.error**2)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ratio = (dp / sigma).where(sigma > 0)
 
-    Returns x, y [droplet, time] in 1/k_F and the times (``angle``: index on an angle axis).
-    Trajectories are independent of the batch they ran in, so this reproduces the sweep's run
-    exactly. With ``full`` the whole chunk result of :func:`hom.sweep.run_chunk` is returned
-    instead (trajectory_position and _velocity [1, droplet, time, 2], outcome, ...) with "times".
-    """
-    from hom.config import resolve
-    from hom.sweep import Chunk, _marks, run_chunk
+    def worst(r):
+        return float(r.max()) if np.isfinite(r).any() else 0.0
 
-    cfg = resolve(config_of(ds)["raw"]).with_overrides(output={"save_trajectories": True, "trajectory_every": every})
-    r = run_chunk(cfg.to_json(), Chunk(point, tau, realisation, realisation + 1, angle=angle))
-    times = np.array(_marks(cfg)[2]) * cfg.section("run")["dt"]
-    if full:
-        return {**r, "times": times}
-    pos = r["trajectory_position"][0]
-    return pos[..., 0], pos[..., 1], times
-
-
-def wavefield_at(ds: xr.Dataset, point: int, tau: int, realisation: int, *, time: float,
-                 half_width: float = 4 * 2 * np.pi, n: int = 121, angle: int = -1):
-    """Rerun one realisation to ``time`` and evaluate its wave h(x, y) around the pair.
-
-    Returns x, y (1-D grids in 1/k_F, centred on the pair's midpoint), h [len(y), len(x)] and
-    the droplet positions [droplet, 2].
-    """
-    from hom.config import resolve
-    from hom.sweep import Chunk, chunk_ensemble
-
-    cfg = resolve(config_of(ds)["raw"])
-    ens = chunk_ensemble(cfg, Chunk(point, tau, realisation, realisation + 1, angle=angle))
-    ens.advance(int(round(time / cfg.section("run")["dt"])))
-    p, _, _ = ens.state()
-    centre = p[0].mean(axis=0)
-    x = centre[0] + np.linspace(-half_width, half_width, n)
-    y = centre[1] + np.linspace(-half_width, half_width, n)
-    return x, y, ens.wavefield(x, y), p[0]
-
-
-#: What the paper reports at its points A-F (docs/model.md section 7), as classes of this classifier.
-PAPER_CLASSES = {
-    "A": {"promenade_asymmetric"},
-    "B": {"promenade_asymmetric", "promenade_symmetric"},
-    "C": {"orbit_small", "orbit_large"},
-    "D": {"chase_straight", "chase_circular"},
-    "E": {"promenade_asymmetric", "orbit_large"},
-    "F": {"promenade_symmetric", "chase_circular"},
-}
-#: Dip locations [lambda_F] the paper names in its text, with the half width of the window a
-#: found dip must fall in: A "a single dominant dip ... for 0 < tau <~ 1" (centre 0.5, +-0.5);
-#: B "at tau ~ 0 and tau ~ 1.2"; C "near tau ~ 1" and "near tau ~ 2.2"; D "a single dip near
-#: tau ~ 1.3"; E and F "each have two dips" at unstated positions (None: only their number counts).
-PAPER_DIPS = {"A": [0.5], "B": [0.0, 1.2], "C": [1.0, 2.2], "D": [1.3], "E": [None, None], "F": [None, None]}
-PAPER_DIP_WINDOW = {"A": 0.5}
-#: A found dip matches a stated paper dip within this distance [lambda_F] (the goal of issue 9).
-DIP_TOLERANCE = 0.3
-#: Dips counted by the score: depth at least the marker threshold (a class at 20 %).
-SCORE_DIP_DEPTH = MARKER_THRESHOLD
-
-
-#: The paper's trajectory figure (its Fig. 3): eight named cases (point, tau [lambda_F], class).
-#: They are held out of the calibration score and checked afterwards (:func:`held_out_table`).
-PAPER_HELD_OUT = [
-    ("B", 2.71, "uncorrelated"), ("B", 1.51, "uncorrelated"), ("F", 0.40, "promenade_symmetric"),
-    ("E", 0.16, "promenade_asymmetric"), ("C", 0.95, "orbit_small"), ("C", 1.99, "orbit_large"),
-    ("F", 2.71, "chase_circular"), ("D", 1.25, "chase_straight"),
-]
-
-
-def held_out_table(ds: xr.Dataset) -> list[dict]:
-    """For each of the paper's named trajectory cases: the nearest tau of the sweep, how often
-    that class occurs there, and the most frequent class there."""
-    prob = probabilities(ds)
-    names = [str(n) for n in ds.point_name.values]
-    rows = []
-    for letter, tau, cls in PAPER_HELD_OUT:
-        if letter not in names:
-            continue
-        k = names.index(letter)
-        t = int(np.argmin(np.abs(ds.tau.values - tau)))
-        pk = prob.isel(point=k, tau=t)
-        count = int(pk["count"].sel(outcome_class=cls))
-        rows.append({"point": letter, "paper_tau": tau, "grid_tau": float(ds.tau.values[t]), "paper_class": cls,
-                     "count": count, "n": int(pk["n"]), "probability": float(pk.probability.sel(outcome_class=cls)),
-                     "appears": count > 0, "most_frequent": CLASSES[int(np.argmax(pk["count"].values))]})
-    return rows
-
-
-def _jaccard(a: set, b: set) -> float:
-    return 1.0 if not a and not b else len(a & b) / len(a | b)
-
-
-def _family(classes) -> set:
-    return {f for f, members in FAMILIES.items() if set(members) & set(classes)}
-
-
-def dip_score(dip_taus, paper_point: str) -> float:
-    """Agreement of found dip positions with the paper's (Dice coefficient, in [0, 1]).
-
-    Each stated paper dip is matched to at most one found dip within DIP_TOLERANCE (A: within
-    its stated range 0 < tau <~ 1); a paper dip at an unstated position matches any found dip
-    left over. Score = 2 matched / (paper dips + found dips); 1 when both are empty.
-    """
-    paper = PAPER_DIPS[paper_point]
-    found = sorted(float(t) for t in dip_taus)
-    if not paper and not found:
-        return 1.0
-    left = list(found)
-    matched = 0
-    for target in [t for t in paper if t is not None]:
-        tol = PAPER_DIP_WINDOW.get(paper_point, DIP_TOLERANCE)
-        near = [t for t in left if abs(t - target) <= tol + 1e-9]
-        if near:
-            left.remove(min(near, key=lambda t: abs(t - target)))
-            matched += 1
-    free = sum(t is None for t in paper)
-    matched += min(free, len(left))
-    return 2.0 * matched / (len(paper) + len(found))
-
-
-def agreement_score(seen_classes, paper_point: str, dip_taus=None) -> dict:
-    """Agreement of a point's classes (marker rule) and dips with what the paper reports there.
-
-    Fixed before the calibration runs (issue 9): class score = Jaccard index of the class sets;
-    family score = the same on families (promenading, orbiting, chasing); dip score =
-    :func:`dip_score` of the dips at least SCORE_DIP_DEPTH deep; total = class + dip score
-    (0 ... 2). Without ``dip_taus`` only the class and family scores are given.
-    """
-    paper = PAPER_CLASSES[paper_point]
-    seen = set(seen_classes)
-    out = {"class_score": _jaccard(seen, paper), "family_score": _jaccard(_family(seen), _family(paper))}
-    if dip_taus is not None:
-        out["dip_score"] = dip_score(dip_taus, paper_point)
-        out["total"] = out["class_score"] + out["dip_score"]
+    differ = a.outcome.values != b.outcome.values
+    out = {"runs": int(a.outcome.size), "outcomes_differ": int(differ.sum()), "max_abs_dp": float(dp.max()),
+           "max_dp_over_sigma": worst(ratio), "per_point": {}}
+    for k, name in enumerate(a.point_name.values):
+        out["per_point"][str(name)] = {"outcomes_differ": int(differ[k].sum()), "max_abs_dp": float(dp.isel(point=k).max()),
+                                       "max_dp_over_sigma": worst(ratio.isel(point=k))}
     return out
 
 
-def calibration_table(ds: xr.Dataset) -> list[dict]:
-    """One row per candidate point of a calibration sweep: constants, classes seen, dips, score.
-
-    The paper point is the first word of the point name (A-F).
-    """
-    seen = classes_seen(ds)
-    dips = {}
-    for row in dip_table(ds, min_depth=SCORE_DIP_DEPTH):
-        dips.setdefault(row["point"], []).append(row)
-    rows = []
-    for k in range(ds.sizes["point"]):
-        name = str(ds.point_name.values[k])
-        letter = name.split()[0]
-        s = seen[name]
-        taus = [round(d["tau"], 2) for d in dips.get(name, []) if d["depth"] > 0]
-        score = agreement_score(s["classes"], letter, taus) if letter in PAPER_CLASSES else {}
-        rows.append({
-            "paper_point": letter, "name": name, "drag": float(ds.drag[k]), "a_A": float(ds.a_A[k]),
-            "alpha_model": str(ds.alpha_model.values[k]), "beta": float(ds.beta[k]), "kappa": float(ds.kappa[k]),
-            "classes_seen": sorted(s["classes"]), "paper_classes": sorted(PAPER_CLASSES.get(letter, ())),
-            "dip_taus": taus, "paper_dip_taus": PAPER_DIPS.get(letter, []), **score,
-        })
-    return rows
+#: The share of a run's saved trajectory read by :func:`comoving_offsets`.
+PROMENADE_TAIL = 0.3
 
 
-#: The prior value of a_A (the convention hom shipped before the calibration): breaks exact ties.
-A_PRIOR = 2.0 ** 0.5
+def tail(n: int, last: float) -> slice:
+    """The last fraction ``last`` of n samples (at least 8)."""
+    return slice(n - max(8, int(last * n)), n)
 
 
-def _best_row(rows, letter, a_A):
-    cands = [r for r in rows if r["paper_point"] == letter and abs(r["a_A"] - a_A) < 1e-9]
-    if not cands:
-        return None
-    return sorted(cands, key=lambda r: (-r["total"], -r["class_score"], -r["family_score"], r["drag"]))[0]
+def comoving_offsets(x, y, *, last: float = PROMENADE_TAIL):
+    """Each droplet's offset from the centre of mass over the last fraction of a run, in the
+    frame of travel: (along, across) [droplet, time] in 1/k_F, 'along' on the net COM
+    displacement. x, y [droplet, time] in 1/k_F. Mirror-symmetric (symmetric) promenaders move
+    only across; asymmetric ones also along (they take turns to lead), or their COM wanders."""
+    sl = tail(x.shape[1], last)
+    px, py = x[:, sl], y[:, sl]
+    cx, cy = px.mean(axis=0), py.mean(axis=0)
+    track = np.array([cx[-1] - cx[0], cy[-1] - cy[0]])
+    track = track / max(np.linalg.norm(track), 1e-300)
+    normal = np.array([-track[1], track[0]])
+    # the COM's own sideways wander about its straight line, added to the droplets' offsets
+    t = np.arange(len(cx))
+    fit_x, fit_y = np.polyval(np.polyfit(t, cx, 1), t), np.polyval(np.polyfit(t, cy, 1), t)
+    dx, dy = px - fit_x, py - fit_y
+    return dx * track[0] + dy * track[1], dx * normal[0] + dy * normal[1]
 
 
-def choose_constants(rows: list[dict]) -> dict:
-    """The decision rule, fixed before the calibration ran (issue 9).
-
-    a_A is a constant of the model, so one value is chosen for all points: the a_A with the
-    largest sum over the six points of the best total score (class + dip) any C gives there;
-    ties go to the larger sum of class scores, then of family scores, then to the a_A nearest
-    A_PRIOR. C may differ between points: at each point the C with the best total under the
-    chosen a_A (then class score, family score, the smaller C). Reported beside it: each point's
-    own best a_A, so a reader sees whether one global value exists. A point whose best total is
-    below 1 is reported as not reproduced.
-    """
-    values = sorted({r["a_A"] for r in rows})
-    letters = sorted({r["paper_point"] for r in rows})
-
-    def totals(a_A):
-        picks = [_best_row(rows, letter, a_A) for letter in letters]
-        picks = [p for p in picks if p is not None]
-        return (sum(p["total"] for p in picks), sum(p["class_score"] for p in picks),
-                sum(p["family_score"] for p in picks), len(picks))
-
-    table = {a: totals(a) for a in values}
-    chosen = max(values, key=lambda a: (table[a][3], table[a][0], table[a][1], table[a][2], -abs(a - A_PRIOR)))
-    per_point = {}
-    for letter in letters:
-        best = {a: r for a in values if (r := _best_row(rows, letter, a)) is not None}
-        b = best.get(chosen)
-        own = max(best, key=lambda a: (best[a]["total"], best[a]["class_score"], -abs(a - A_PRIOR)))
-        ob = best[own]
-        per_point[letter] = None if b is None else {
-            "drag": b["drag"], "total": b["total"], "class_score": b["class_score"], "dip_score": b["dip_score"],
-            "family_score": b["family_score"], "reproduced": b["total"] >= 1.0, "classes_seen": b["classes_seen"],
-            "dip_taus": b["dip_taus"], "beta": b["beta"],
-            "own_best_a_A": own, "own_best_drag": ob["drag"], "own_best_total": ob["total"]}
-    return {"a_A": chosen, "totals": {f"{a:.4f}": t for a, t in table.items()}, "points": per_point}
-
-
-def runner_up(rows: list[dict], letter: str, chosen: dict) -> dict | None:
-    """The best candidate at a paper point other than the chosen one (by total, class score,
-    family score), or None."""
-    others = [r for r in rows if r["paper_point"] == letter
-              and not (abs(r["a_A"] - chosen["a_A"]) < 1e-9 and abs(r["drag"] - chosen["drag"]) < 1e-9)]
-    if not others:
-        return None
-    return sorted(others, key=lambda r: (-r["total"], -r["class_score"], -r["family_score"], r["drag"]))[0]
-
-
-def chosen_and_runner_up(ds: xr.Dataset, rows: list[dict], choice: dict) -> dict:
-    """{paper point: (index of its chosen candidate in ``ds``, index of its runner-up or None)}
-    for a calibration sweep, its :func:`calibration_table` rows and :func:`choose_constants`."""
-    names = [str(n) for n in ds.point_name.values]
-    pairs = {}
-    for letter, p in choice["points"].items():
-        best = next(r for r in rows if r["paper_point"] == letter and abs(r["a_A"] - choice["a_A"]) < 1e-9
-                    and abs(r["drag"] - p["drag"]) < 1e-9)
-        second = runner_up(rows, letter, best)
-        pairs[letter] = (names.index(best["name"]), names.index(second["name"]) if second else None)
-    return pairs
-
-
-def fine_grid(values: list[float], chosen: float) -> list[float]:
-    """The pre-registered second pass: the coarse pass's chosen a_A and its two grid neighbours."""
-    values = sorted(values)
-    k = min(range(len(values)), key=lambda i: abs(values[i] - chosen))
-    return values[max(0, k - 1): k + 2]
+def unbinding_grid(parallel: xr.Dataset):
+    """(kappa values, beta values, fraction [beta, kappa] of initially parallel walkers that end
+    uncorrelated) from a parallel-experiment dataset on a kappa x beta grid."""
+    prob = probabilities(parallel).probability.sel(outcome_class="uncorrelated").isel(tau=0).values
+    kap, bet = parallel.kappa.values, parallel.beta.values
+    ks, bs = np.unique(kap), np.unique(bet)
+    grid = np.full((len(bs), len(ks)), np.nan)
+    for p, k, b in zip(prob, kap, bet):
+        grid[np.searchsorted(bs, b), np.searchsorted(ks, k)] = float(p)
+    return ks, bs, grid
 
 
 def _point_header(ds: xr.Dataset, k: int) -> str:
@@ -505,13 +303,14 @@ def summary_text(ds: xr.Dataset) -> str:
 
 
 def main(argv=None) -> int:
-    """``python -m hom.analysis FILE.nc``: print a dataset's class table and dips."""
+    """``python -m hom.analysis FILE.nc`` (the same as ``hom summary FILE.nc``): print a dataset's
+    class table and dips."""
     import argparse
     import sys
 
     ap = argparse.ArgumentParser(prog="python -m hom.analysis",
                                  description="Print the class probabilities and dips of a hom sweep dataset.")
-    ap.add_argument("dataset", help="a netCDF file written by python -m hom.sweep")
+    ap.add_argument("dataset", help="a netCDF file written by hom sweep")
     args = ap.parse_args(argv)
     try:
         ds = open_sweep(args.dataset)

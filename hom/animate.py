@@ -1,6 +1,6 @@
-"""Watch one run: ``python -m hom.animate FILE.nc --point C --tau 2.07 --realisation 5 --out run.gif``.
+"""Watch one run: ``hom animate FILE.nc --point C --tau 2.07 --realisation 5 --out run.gif``.
 
-Reruns one realisation of a sweep dataset from its recorded config and seed (the same launch,
+Draws the frames of :func:`hom.rerun.record_frames`, which reruns one realisation of a sweep dataset from its recorded config and seed (the same launch,
 numerics and phase as the sweep, stepped to t_end without the early stop) and writes an animation
 of both droplets' paths over the wave field h(x, y), evaluated by the Warp wavefield kernel on a
 grid that follows the pair: one frame per ``--every`` time units. GIF through Pillow; MP4 when
@@ -12,88 +12,18 @@ from __future__ import annotations
 import argparse
 import shutil
 import sys
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from hom.errors import DatasetError, HomError, ParameterError
+from hom.cf import LAMBDA_F
 
-LAMBDA_F = 2.0 * np.pi
+from hom.errors import DatasetError, HomError, ParameterError
+from hom.rerun import Frames, find_run, record_frames
+from hom.store import open_sweep
+
 #: Colour levels of the wave (a contour-like map keeps GIFs to a few hundred kB).
 LEVELS = 10
-
-
-@dataclass
-class Frames:
-    """An animation's data: times [n] (T_F M_e), droplet positions [n, droplet, 2] (1/k_F), and
-    per frame the grid x, y [n, grid] and the wave h [n, grid, grid]; ``title`` names the run."""
-
-    times: np.ndarray
-    positions: np.ndarray
-    x: np.ndarray
-    y: np.ndarray
-    h: np.ndarray
-    title: str
-
-
-def find_run(ds, *, point: str, tau: float, realisation: int, angle: float | None = None):
-    """Indices (point, tau, realisation, angle or -1) of a run named by point label, tau
-    [lambda_F] (the nearest on the grid), realisation index and, on an angle axis, angle [degree]."""
-    names = [str(n) for n in ds.point_name.values]
-    if point not in names:
-        raise ParameterError(f"--point {point!r} is not in this dataset; allowed: {', '.join(names)}")
-    taus = ds.tau.values
-    if not (taus.min() - 0.2 <= tau <= taus.max() + 0.2):
-        raise ParameterError(f"--tau {tau:g} is out of range; allowed [{taus.min():.2f}, {taus.max():.2f}] lambda_F")
-    n_real = ds.sizes["realisation"]
-    if not (0 <= realisation < n_real):
-        raise ParameterError(f"--realisation {realisation} is out of range; allowed [0, {n_real - 1}]")
-    g = -1
-    if "angle" in ds.dims:
-        if angle is None:
-            raise ParameterError(f"--angle is required: this dataset has angles {ds.angle.values.tolist()}")
-        g = int(np.argmin(np.abs(ds.angle.values - angle)))
-    return names.index(point), int(np.argmin(np.abs(taus - tau))), realisation, g
-
-
-def record_frames(ds, point: int, tau: int, realisation: int, *, angle: int = -1, every: float = 1.0,
-                  start: float = 0.0, grid: int = 81, margin: float = 2.5 * LAMBDA_F,
-                  min_half_width: float = 3.0 * LAMBDA_F) -> Frames:
-    """Rerun one realisation and sample the wave around the pair every ``every`` time units from
-    ``start``. The view is centred on the pair's midpoint and wide enough to hold both droplets
-    with ``margin`` [1/k_F] to spare."""
-    from hom.analysis import config_of
-    from hom.config import resolve
-    from hom.sweep import Chunk, chunk_ensemble
-
-    cfg = resolve(config_of(ds)["raw"])
-    run = cfg.section("run")
-    dt = run["dt"]
-    ens = chunk_ensemble(cfg, Chunk(point, tau, realisation, realisation + 1, angle=angle))
-    step_every = max(1, int(round(every / dt)))
-    n_total = int(round(run["t_end"] / dt))
-    first = int(round(start / dt))
-    times, positions, xs, ys, hs = [], [], [], [], []
-    done = 0
-    for step in range(first, n_total + 1, step_every):
-        ens.advance(step - done)
-        done = step
-        p = ens.state()[0][0]
-        centre = p.mean(axis=0)
-        half = max(min_half_width, 0.5 * float(np.abs(p[1] - p[0]).max()) + margin)
-        x = centre[0] + np.linspace(-half, half, grid)
-        y = centre[1] + np.linspace(-half, half, grid)
-        times.append(step * dt)
-        positions.append(p.copy())
-        xs.append(x)
-        ys.append(y)
-        hs.append(ens.wavefield(x, y))
-    name = str(ds.point_name.values[point])
-    label = f"point {name}, tau = {float(ds.tau.values[tau]):.2f} lambda_F, realisation {realisation}"
-    if angle >= 0:
-        label += f", angle {float(ds.angle.values[angle]):g} deg"
-    return Frames(np.array(times), np.array(positions), np.array(xs), np.array(ys), np.array(hs), label)
 
 
 def write_animation(frames: Frames, out, *, fps: int = 12, size_px: int = 280) -> Path:
@@ -142,33 +72,43 @@ def write_animation(frames: Frames, out, *, fps: int = 12, size_px: int = 280) -
     return out
 
 
-def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m hom.animate", description=(
-        "Rerun one realisation of a hom sweep dataset and write an animation of both droplets' paths "
-        "over the wave field."))
-    ap.add_argument("dataset", help="a netCDF file written by python -m hom.sweep")
+DESCRIPTION = ("Rerun one realisation of a hom sweep dataset and write an animation of both droplets' paths "
+               "over the wave field.")
+
+
+def add_arguments(ap: argparse.ArgumentParser) -> None:
+    ap.add_argument("dataset", help="a netCDF file written by hom sweep")
     ap.add_argument("--point", required=True, help="point label, e.g. C")
     ap.add_argument("--tau", type=float, required=True, help="path difference [lambda_F]; the nearest on the grid")
-    ap.add_argument("--realisation", type=int, default=0, help="realisation index (default 0)")
+    ap.add_argument("--realisation", type=int, default=0, help="realisation index")
     ap.add_argument("--angle", type=float, default=None, help="crossing angle [degree], for a dataset with an angle axis")
-    ap.add_argument("--out", type=Path, default=Path("run.gif"), help="output .gif, or .mp4 with ffmpeg (default run.gif)")
-    ap.add_argument("--every", type=float, default=1.0, help="time between frames [T_F M_e] (default 1)")
-    ap.add_argument("--start", type=float, default=0.0, help="time of the first frame [T_F M_e] (default 0)")
-    ap.add_argument("--fps", type=int, default=12, help="frames per second of the animation (default 12)")
-    ap.add_argument("--size", type=int, default=280, help="width and height [pixels] (default 280)")
-    ap.add_argument("--grid", type=int, default=81, help="wave samples per side (default 81)")
-    args = ap.parse_args(argv)
-    try:
-        from hom.analysis import open_sweep
+    ap.add_argument("--out", type=Path, default=Path("run.gif"), help="output .gif, or .mp4 with ffmpeg")
+    ap.add_argument("--every", type=float, default=1.0, help="time between frames [T_F M_e]")
+    ap.add_argument("--start", type=float, default=0.0, help="time of the first frame [T_F M_e]")
+    ap.add_argument("--fps", type=int, default=12, help="frames per second of the animation")
+    ap.add_argument("--size", type=int, default=280, help="width and height [pixels]")
+    ap.add_argument("--grid", type=int, default=81, help="wave samples per side")
 
+
+def main(argv=None) -> int:
+    """``python -m hom.animate ...``: the same as ``hom animate ...``."""
+    ap = argparse.ArgumentParser(prog="python -m hom.animate", description=DESCRIPTION,
+                                 formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    add_arguments(ap)
+    return run(ap.parse_args(argv), prog="python -m hom.animate")
+
+
+def run(args: argparse.Namespace, *, prog: str = "hom animate") -> int:
+    """Write the animation of parsed arguments; returns the exit status."""
+    try:
         ds = open_sweep(args.dataset)
-        run = find_run(ds, point=args.point, tau=args.tau, realisation=args.realisation, angle=args.angle)
+        which = find_run(ds, point=args.point, tau=args.tau, realisation=args.realisation, angle=args.angle)
         if args.every <= 0 or args.fps < 1 or args.size < 64 or args.grid < 8:
             raise ParameterError("--every > 0, --fps >= 1, --size >= 64 and --grid >= 8 are required")
-        frames = record_frames(ds, *run[:3], angle=run[3], every=args.every, start=args.start, grid=args.grid)
+        frames = record_frames(ds, *which[:3], angle=which[3], every=args.every, start=args.start, grid=args.grid)
         out = write_animation(frames, args.out, fps=args.fps, size_px=args.size)
     except (HomError, DatasetError) as exc:
-        sys.stderr.write(f"hom.animate: error: {exc}\n")
+        sys.stderr.write(f"{prog}: error: {exc}\n")
         return 2
     print(f"wrote {out} ({len(frames.times)} frames, {out.stat().st_size / 1024:.0f} kB): {frames.title}")
     return 0

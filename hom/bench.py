@@ -2,7 +2,7 @@
 
 Times the engine on a HOM launch at point-C-like parameters (64 trajectories, every core) with
 the brute-force history sum and with the tiered sum, and the plain-numpy reference of
-tests/reference.py at the same dt and history window, all in one run. Reports the median of
+hom.reference at the same dt and history window, all in one run. Reports the median of
 repeats: trajectories/s (for a t = 250 run), per core, history terms/s, the share of wall time
 spent in the step kernel, the ratio to numpy, and the CPU's physical ceiling in terms/s.
 """
@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import importlib.util
 import json
 import statistics
 import sys
@@ -20,10 +19,15 @@ from pathlib import Path
 
 import numpy as np
 
-from hom.engine import Ensemble, Numerics, default_threads, init_warp
+from hom.device import default_threads, init_warp
+from hom.engine import Ensemble, Numerics
 from hom.launch import hom_launch
-from hom.params import PAPER_POINTS, from_bath
+from hom.paper import PAPER_POINTS
+from hom.params import from_bath
+from hom.reference import ReferenceWalkers
 
+DESCRIPTION = ("Time the engine (brute-force and tiered history sums) and the plain-numpy reference at point C; "
+               "report medians of repeats: trajectories/s, history terms/s, ns per term, kernel share.")
 #: The bench's droplet stays at the paper's printed d_hat of point C, so timings compare across versions.
 BENCH_D_HAT = 0.13
 
@@ -52,22 +56,12 @@ def cpu_peak_flops(cores: int) -> tuple[float, str]:
     return cores * mhz * 1e6 * FLOPS_PER_CYCLE, f"{name}, {cores} core(s) at {mhz:.0f} MHz"
 
 
-def _load_reference():
-    path = Path(__file__).resolve().parents[1] / "tests" / "reference.py"
-    if not path.exists():
-        return None
-    spec = importlib.util.spec_from_file_location("hom_bench_reference", path)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
 def _launch(n_traj: int):
     # pinned (C = 0.17, a_A = sqrt 2, as in every earlier measurement) so numbers compare across versions
     bp = from_bath(d_hat=BENCH_D_HAT, gamma_ratio=PAPER_POINTS["C"]["gamma_ratio"], drag=0.17, a_A=math.sqrt(2.0))
     p = bp.params
     # 1 lambda_F path difference; start close to the crossing so the droplets interact
-    pos, vel = hom_launch(2 * np.pi, p.speed, d_hat=bp.d_hat, seed=0, realisations=np.arange(n_traj))
+    pos, vel = hom_launch(2 * np.pi, p.speed, d_hat=bp.d_hat, seed=0, realisations=np.arange(n_traj), aim=False)
     return p, pos * 0.15, vel
 
 
@@ -103,10 +97,11 @@ def time_engine(p, pos, vel, numerics: Numerics, *, steps: int, threads: int, de
     return statistics.median(walls[1:]), statistics.median(kernel[1:]) / statistics.median(walls[1:]), terms, plan
 
 
-def time_reference(ref_mod, p, pos, vel, numerics: Numerics, *, steps: int, repeats: int) -> float:
+def time_reference(p, pos, vel, numerics: Numerics, *, steps: int, repeats: int) -> float:
+    """Median wall time [s] of ``steps`` steps of the plain-numpy reference (hom.reference)."""
     walls = []
     for _ in range(repeats):
-        w = ref_mod.ReferenceWalkers(p.kappa, p.beta, p.alpha_hat, p.memory, pos, vel,
+        w = ReferenceWalkers(p.kappa, p.beta, p.alpha_hat, p.memory, pos, vel,
                                      dt=numerics.dt, window=numerics.history)
         t = time.perf_counter()
         w.run(steps)
@@ -114,30 +109,38 @@ def time_reference(ref_mod, p, pos, vel, numerics: Numerics, *, steps: int, repe
     return statistics.median(walls)
 
 
-def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m hom.bench", description=(
-        "Time the engine (brute-force and tiered history sums) and the plain-numpy reference at point C; "
-        "report medians of repeats: trajectories/s, history terms/s, ns per term, kernel share."))
+def add_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--trajectories", type=int, default=64, metavar="N",
-                    help="trajectories per timed batch, launched near the crossing at point C (default 64)")
-    ap.add_argument("--steps", type=int, default=320, metavar="N", help="engine steps per repeat (default 320)")
+                    help="trajectories per timed batch, launched near the crossing at point C")
+    ap.add_argument("--steps", type=int, default=320, metavar="N", help="engine steps per repeat")
     ap.add_argument("--reference-steps", type=int, default=6, metavar="N",
-                    help="steps of the numpy reference per repeat; it is slow (default 6)")
+                    help="steps of the numpy reference per repeat; it is slow")
     ap.add_argument("--repeats", type=int, default=3, metavar="N",
-                    help="timed repeats after one warm-up; the median is reported (default 3)")
-    ap.add_argument("--device", default="cpu", help="Warp device: cpu or cuda:N (default cpu)")
+                    help="timed repeats after one warm-up; the median is reported")
+    ap.add_argument("--device", default="cpu", help="Warp device: cpu or cuda:N")
     ap.add_argument("--threads", type=int, default=None, metavar="N",
                     help="CPU threads, each stepping its own shard of the batch (default: every core)")
-    ap.add_argument("--dt", type=float, default=Numerics().dt, help=f"time step [T_F M_e] (default {Numerics().dt:g})")
+    ap.add_argument("--dt", type=float, default=Numerics().dt, help="time step [T_F M_e]")
     ap.add_argument("--history", type=float, default=Numerics().history,
-                    help=f"memory window of the history sum [T_F M_e] (default {Numerics().history:g})")
+                    help="memory window of the history sum [T_F M_e]")
     ap.add_argument("--tol", type=float, default=Numerics().tol,
-                    help=f"tolerance of the tiered quadrature (default {Numerics().tol:g})")
+                    help="tolerance of the tiered quadrature")
     ap.add_argument("--no-reference", action="store_true", help="skip the plain-numpy reference")
     ap.add_argument("--scaling", action="store_true",
                     help="also time 100, 1000 and 10000 trajectories per batch (cost per trajectory)")
     ap.add_argument("--json", type=Path, default=None, metavar="FILE", help="also write the numbers here (JSON)")
-    args = ap.parse_args(argv)
+
+
+def main(argv=None) -> int:
+    """``python -m hom.bench ...``: the same as ``hom bench ...``."""
+    ap = argparse.ArgumentParser(prog="python -m hom.bench", description=DESCRIPTION,
+                                 formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    add_arguments(ap)
+    return run(ap.parse_args(argv))
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the bench with parsed arguments; returns the exit status."""
     threads = args.threads or (default_threads() if args.device == "cpu" else 1)
     for name in ("trajectories", "steps", "reference_steps", "repeats"):
         if getattr(args, name) < 1:
@@ -167,10 +170,9 @@ def main(argv=None) -> int:
                            ns_per_term=1e9 / terms_per_s, ceiling_terms_per_s=ceiling, flops_per_term=FLOPS_PER_TERM[bessel],
                            ceiling_fraction=terms_per_s / ceiling if args.device == "cpu" else None,
                            plan=plan.describe())
-    ref_mod = None if args.no_reference else _load_reference()
-    if ref_mod is not None:
+    if not args.no_reference:
         num = Numerics(dt=args.dt, history=args.history)
-        wall = time_reference(ref_mod, p, pos, vel, num, steps=args.reference_steps, repeats=args.repeats)
+        wall = time_reference(p, pos, vel, num, steps=args.reference_steps, repeats=args.repeats)
         ref_traj_step = wall / (args.reference_steps * args.trajectories)
         rows["numpy"] = dict(wall_s=wall, traj_step_s=ref_traj_step,
                              trajectories_per_s_t250=1.0 / (ref_traj_step * t_end / args.dt),

@@ -31,7 +31,8 @@ import math
 import numpy as np
 import xarray as xr
 
-from hom.analysis import probabilities
+from hom.analysis import CLASSES, probabilities
+from hom.paper import FEATURES, PAPER_HELD_OUT
 
 #: Lowest beta of a candidate: "All simulations were performed for beta >= 3" (the paper).
 MIN_BETA = 3.0
@@ -42,25 +43,6 @@ FREE_WINDOW_TAUS = 4
 #: A margin below this many standard errors is reported as undecided by the data.
 DECIDED_SIGMA = 2.0
 
-#: The paper's statements about its dip figure, as (classes, tau window [lambda_F] or None for
-#: an unstated position), per point: (a) "a single dominant dip from the asymmetrical mode ...
-#: for 0 < tau <~ 1"; (b) "asymmetrical and symmetrical modes ... at tau ~ 0 and tau ~ 1.2";
-#: (c) "the dip near tau ~ 1 comprises both types of orbiting correlations while the dip near
-#: tau ~ 2.2 is only from the larger"; (d) "a single dip near tau ~ 1.3 ... dominated by a
-#: mixture of both straight-line ... as well as circular-path chasing" (scored together);
-#: (e) "asymmetrical mode of promenading ... and larger diameter orbiting"; (f) "symmetrical
-#: mode of promenading ... and circular path chasing". A stated position t gets the window
-#: t +- 0.3 (clipped at 0).
-FEATURES: dict[str, list[tuple[tuple[str, ...], tuple[float, float] | None]]] = {
-    "A": [(("promenade_asymmetric",), (0.0, 1.0))],
-    "B": [(("promenade_asymmetric",), (0.0, 0.3)), (("promenade_symmetric",), (0.9, 1.5))],
-    "C": [(("orbit_small",), (0.7, 1.3)), (("orbit_large",), (0.7, 1.3)), (("orbit_large",), (1.9, 2.5))],
-    "D": [(("chase_straight", "chase_circular"), (1.0, 1.6))],
-    "E": [(("promenade_asymmetric",), None), (("orbit_large",), None)],
-    "F": [(("promenade_symmetric",), None), (("chase_circular",), None)],
-}
-
-
 def _feature(tau, prob_counts, n, classes, window):
     """(value, standard error, window used) of one feature from counts [tau, class]."""
     counts = sum(prob_counts[c] for c in classes)
@@ -68,12 +50,14 @@ def _feature(tau, prob_counts, n, classes, window):
     q_err = (counts + 0.5) / (n + 1.0)
     var = q_err * (1.0 - q_err) / n
     if window is None:
-        k = FREE_WINDOW_TAUS
+        k = min(FREE_WINDOW_TAUS, tau.size)
         means = np.convolve(q, np.ones(k) / k, mode="valid")
         start = int(np.argmax(means))
         sel = np.arange(start, start + k)
     else:
         sel = np.flatnonzero((tau >= window[0] - 1e-9) & (tau <= window[1] + 1e-9))
+        if sel.size == 0:  # a coarse tau grid (never the paper's): the tau nearest the window
+            sel = np.array([int(np.argmin(np.abs(tau - 0.5 * (window[0] + window[1]))))])
     value = float(np.mean(q[sel]))
     err = float(math.sqrt(np.sum(var[sel])) / sel.size)
     return value, err, (float(tau[sel[0]]), float(tau[sel[-1]]))
@@ -184,3 +168,22 @@ def undecided(choice: dict) -> list[str]:
         if p["drag_margin_sigma"] < DECIDED_SIGMA:
             notes.append(f"{letter}: C = {p['drag']:g} over {p['other_drag']:g} by {p['drag_margin_sigma']:.1f} sigma")
     return notes
+
+
+def held_out_table(ds: xr.Dataset) -> list[dict]:
+    """For each of the paper's named trajectory cases: the nearest tau of the sweep, how often
+    that class occurs there, and the most frequent class there."""
+    prob = probabilities(ds)
+    names = [str(n) for n in ds.point_name.values]
+    rows = []
+    for letter, tau, cls in PAPER_HELD_OUT:
+        if letter not in names:
+            continue
+        k = names.index(letter)
+        t = int(np.argmin(np.abs(ds.tau.values - tau)))
+        pk = prob.isel(point=k, tau=t)
+        count = int(pk["count"].sel(outcome_class=cls))
+        rows.append({"point": letter, "paper_tau": tau, "grid_tau": float(ds.tau.values[t]), "paper_class": cls,
+                     "count": count, "n": int(pk["n"]), "probability": float(pk.probability.sel(outcome_class=cls)),
+                     "appears": count > 0, "most_frequent": CLASSES[int(np.argmax(pk["count"].values))]})
+    return rows

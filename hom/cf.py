@@ -1,4 +1,9 @@
-"""CF-readable attributes for quantities in the model's units."""
+"""The model's units and their CF-readable attributes (docs/model.md section 1)."""
+
+import math
+
+#: The Faraday wavelength in the model's length unit 1/k_F.
+LAMBDA_F = 2.0 * math.pi
 
 #: Model units (docs/model.md section 1). UDUNITS has no k_F or T_F, so a model quantity has
 #: units "1" and names its scale in ``long_name`` and in the attribute ``model_unit``.

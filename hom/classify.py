@@ -35,7 +35,8 @@ import enum
 
 import numpy as np
 
-LAMBDA_F = 2.0 * np.pi
+from hom.cf import LAMBDA_F
+
 UNBOUND_SEPARATION = 30.0
 ORBIT_COM_FRACTION = 0.25
 ORBIT_SPLIT = 1.3 * LAMBDA_F
@@ -51,6 +52,11 @@ LEVEL_FRACTION = 0.1
 #: [rad / (T_F M_e)] mean turning rate of the COM heading above which chasers are circular:
 #: the earlier rule's 0.5 rad over the default 60-unit window, now as a rate.
 CIRCULAR_TURN_RATE = 0.5 / 60.0
+#: The late-time window the classifier reads [T_F M_e] and its sampling (the config's defaults).
+WINDOW = 60.0
+SAMPLE_EVERY = 0.25
+#: Fewest samples of a window the rules need.
+MIN_SAMPLES = 8
 SETTLE_DRIFT = 0.05  # relative change of the separation's mid-range between the window's halves
 
 

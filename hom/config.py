@@ -16,8 +16,12 @@ from pathlib import Path
 
 import numpy as np
 
+from hom import classify
+from hom.cf import LAMBDA_F
 from hom.errors import ConfigError, HomError
-from hom.params import CALIBRATED_A_A, AlphaModel, ModelParams, from_bath
+from hom.params import ModelParams, from_bath
+from hom.schema import _NUM, DIRECT_KEYS, POINT, SCHEMA, Key, schema_markdown  # noqa: F401
+
 
 def _preset_dir() -> Path:
     """The shipped presets: data/presets/ of a source tree, else the installed hom.presets."""
@@ -27,105 +31,6 @@ def _preset_dir() -> Path:
 
 
 PRESET_DIR = _preset_dir()
-LAMBDA_F = 2.0 * math.pi
-
-
-@dataclass(frozen=True)
-class Key:
-    kind: type | tuple
-    default: object
-    unit: str
-    allowed: str
-    doc: str
-    lo: float | None = None
-    hi: float | None = None
-    choices: tuple | None = None
-
-
-_NUM = (int, float)
-
-#: Section -> key -> Key. ``points`` is a list of tables with the POINT keys.
-SCHEMA: dict[str, dict[str, Key]] = {
-    "": {
-        "title": Key(str, "hom sweep", "", "text", "title of the dataset"),
-        "seed": Key(int, 1, "", "integer >= 0", "seed of the launch jitter", 0, 2**63 - 1),
-        "experiment": Key(str, "hom", "", "hom, parallel", "hom: the paper's crossing launch; "
-                          "parallel: two walkers side by side (unbinding test)", choices=("hom", "parallel")),
-    },
-    "tau": {
-        "start": Key(_NUM, 0.0, "lambda_F", "[0, 15]", "first path difference", 0.0, 15.0),
-        "stop": Key(_NUM, 18.0 / LAMBDA_F, "lambda_F", "[0, 15]", "last path difference (inclusive)", 0.0, 15.0),
-        "count": Key(int, 19, "", "[1, 10000]", "number of path differences", 1, 10000),
-        "values": Key(list, None, "lambda_F", "list of numbers in [0, 15]", "explicit path differences "
-                      "(replaces start/stop/count)"),
-    },
-    "run": {
-        "realisations": Key(int, 90, "", "[1, 1000000]", "jittered launches per (point, tau)", 1, 1_000_000),
-        "t_end": Key(_NUM, 250.0, "T_F M_e", "(0, 100000]", "end of each run", 0.0, 1e5),
-        "dt": Key(_NUM, 1.0 / 16.0, "T_F M_e", "(0, 0.5]", "time step (1/16: converged, see README)", 0.0, 0.5),
-        "history": Key(_NUM, 20.0, "T_F M_e", "[1, 100]", "memory window of the history sum", 1.0, 100.0),
-        "tiers": Key(str, "auto", "", "auto, brute", "history quadrature (auto: tiered to tol)",
-                     choices=("auto", "brute")),
-        "tol": Key(_NUM, 1e-4, "", "[1e-14, 1e-2]", "target relative force error of auto tiers "
-                   "(1e-4: converged for the classes, see README)", 1e-14, 1e-2),
-        "bessel": Key(str, "table", "", "table, exact", "Bessel functions in the history sum",
-                      choices=("table", "exact")),
-        "device": Key(str, "cpu", "", "cpu, cuda:N", "Warp device"),
-        "early_stop": Key(bool, True, "", "true, false", "stop pairs that can no longer rebind "
-                          "(docs/model.md section 5.3; outcomes unchanged)"),
-    },
-    "launch": {
-        "r1": Key(_NUM, 100.0, "1/k_F", "(0, 10000]", "start distance of droplet 1", 0.0, 1e4),
-        "angle_deg": Key((int, float, list), 90.0, "degree", "(0, 180), or a list of such",
-                         "angle between the two paths; a list adds a dataset dimension angle", 0.0, 180.0),
-        "phase": Key(str, "in", "", "in, out", "bounce phase of the pair: in phase, or half a Faraday period "
-                     "apart (docs/model.md section 5.5)", choices=("in", "out")),
-        "jitter": Key(bool, True, "", "true, false", "jitter start points in a disk of diameter d_hat"),
-        "aim": Key(bool, True, "", "true, false", "after the jitter, aim each velocity from its start at the origin "
-                   "(the paper; docs/model.md section 5.1)"),
-        "separation": Key(_NUM, 1.2, "lambda_F", "(0, 20]", "parallel experiment: initial distance", 0.0, 20.0),
-    },
-    "splitter": {
-        "enabled": Key(bool, False, "", "true, false", "the ad hoc beam splitter (docs/model.md section 5.4)"),
-        "halfwidth": Key(_NUM, 0.5, "lambda_F", "(0, 10]", "half width of the strip |x| < halfwidth", 0.0, 10.0),
-    },
-    "classify": {
-        "window": Key(_NUM, 60.0, "T_F M_e", "(0, t_end]", "late-time window read by the classifier", 0.0, 1e5),
-        "sample_every": Key(_NUM, 0.25, "T_F M_e", "(0, window/8]", "sampling of the window", 0.0, 1e4),
-    },
-    "grid": {
-        "kappa": Key(list, None, "T_F M_e", "list of numbers in (0, 1e6]", "direct points on a kappa x beta grid "
-                     "(added to [[points]]), e.g. for the parallel experiment"),
-        "beta": Key(list, None, "1", "list of numbers in (0, 1e4]", "beta values of the grid"),
-        "alpha_hat": Key(_NUM, 0.0, "1", "[0, 10]", "alpha_hat of every grid point", 0.0, 10.0),
-        "memory": Key(_NUM, 10.0, "1", "(1, 1e6]", "memory of every grid point", 1.0, 1e6),
-        "d_hat_jitter": Key(_NUM, 0.19, "1", "(0, 1]", "jitter disk diameter / lambda_F of grid points", 0.0, 1.0),
-    },
-    "output": {
-        "chunk_size": Key(int, 30, "", "[1, 100000]", "realisations per chunk (unit of work and of resume)", 1, 100000),
-        "save_trajectories": Key(bool, False, "", "true, false", "store whole trajectories"),
-        "trajectory_every": Key(_NUM, 1.0, "T_F M_e", "(0, t_end]", "sampling of saved trajectories", 0.0, 1e5),
-    },
-}
-
-POINT: dict[str, Key] = {
-    "name": Key(str, None, "", "text", "label of the point (e.g. A)"),
-    "d_hat": Key(_NUM, None, "1", "(0, 1]", "droplet diameter / lambda_F", 0.0, 1.0),
-    "diameter_mm": Key(_NUM, None, "mm", "(0, 5]", "droplet diameter (instead of d_hat)", 0.0, 5.0),
-    "gamma_ratio": Key(_NUM, None, "1", "(0, 1)", "forcing Gamma = gamma / gamma_F", 0.0, 1.0),
-    "drag": Key(_NUM, 0.17, "1", "(0, 10]", "drag coefficient C", 0.0, 10.0),
-    "a_A": Key(_NUM, CALIBRATED_A_A, "1", "(0, 100]", "wave amplitude prefactor (uncertain; 1.7: calibrated)", 0.0, 100.0),
-    "alpha_model": Key(str, "growth_rate", "", ", ".join(m.value for m in AlphaModel), "spatial damping model",
-                       choices=tuple(m.value for m in AlphaModel)),
-    "kappa": Key(_NUM, None, "T_F M_e", "(0, 1e6]", "direct: mass / drag", 0.0, 1e6),
-    "beta": Key(_NUM, None, "1", "(0, 1e4]", "direct: wave-force strength", 0.0, 1e4),
-    "alpha_hat": Key(_NUM, None, "1", "[0, 10]", "direct: spatial damping", 0.0, 10.0),
-    "memory": Key(_NUM, None, "1", "(1, 1e6]", "direct: memory M_e", 1.0, 1e6),
-    "d_hat_jitter": Key(_NUM, None, "1", "(0, 1]", "direct points: jitter disk diameter / lambda_F "
-                        "(default 0.19)", 0.0, 1.0),
-}
-BATH_KEYS = ("d_hat", "diameter_mm", "gamma_ratio", "drag", "a_A", "alpha_model")
-DIRECT_KEYS = ("kappa", "beta", "alpha_hat", "memory")
 
 
 def _check_value(where: str, key: Key, value):
@@ -254,8 +159,7 @@ def _json_default(o):
     raise TypeError(type(o))
 
 
-#: The classifier reads at least this many samples of its window (hom.classify).
-MIN_WINDOW_SAMPLES = 8
+MIN_WINDOW_SAMPLES = classify.MIN_SAMPLES
 
 
 def window_samples(window: float, sample_every: float, dt: float) -> int:
@@ -384,23 +288,3 @@ def load_preset(name: str) -> SweepConfig:
     if not path.exists():
         raise ConfigError(f"unknown preset {name!r}; allowed: {', '.join(preset_names())}")
     return load(path)
-
-
-def schema_markdown() -> str:
-    """The README table of every key."""
-    lines = ["| key | type | unit | allowed | default | meaning |", "|---|---|---|---|---|---|"]
-
-    def kind(k: Key) -> str:
-        if isinstance(k.kind, tuple) and list in k.kind:
-            return "number or list"
-        return {int: "integer", bool: "boolean", str: "string", list: "list"}.get(k.kind, "number")
-
-    for section, keys in SCHEMA.items():
-        for name, k in keys.items():
-            full = f"{section}.{name}" if section else name
-            default = "—" if k.default is None else (f"{k.default:.6g}" if isinstance(k.default, float) else str(k.default).lower() if isinstance(k.default, bool) else str(k.default))
-            lines.append(f"| `{full}` | {kind(k)} | {k.unit} | {k.allowed} | {default} | {k.doc} |")
-    for name, k in POINT.items():
-        default = "—" if k.default is None else (f"{k.default:.6g}" if isinstance(k.default, float) else str(k.default))
-        lines.append(f"| `points[].{name}` | {kind(k)} | {k.unit} | {k.allowed} | {default} | {k.doc} |")
-    return "\n".join(lines)

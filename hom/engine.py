@@ -5,166 +5,25 @@ Units: lengths in 1/k_F, time in T_F * M_e, velocities in 1/(k_F T_F M_e).
 
 from __future__ import annotations
 
-import contextlib
-import functools
 import math
-import os
-import sys
-import tempfile
-import threading
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import asdict, dataclass
 
 import numpy as np
 import warp as wp
 import xarray as xr
-from scipy import special
 
 from hom import early_stop as early_stop_rule
+from hom import variables
+from hom.device import default_threads, init_warp
 from hom.errors import ParameterError
+from hom.kernels import status as status_codes
+from hom.kernels import walker
+from hom.numerics import (BESSEL_TABLE_SPACING, DEFAULT_BESSEL, DEFAULT_DT, DEFAULT_HISTORY, DEFAULT_TIERS,
+                          DEFAULT_TOL, SPEED_LIMIT_FACTOR, Numerics, bessel_table, record_schedule)
 from hom.params import ModelParams
-from hom.quadrature import HistoryPlan, auto_tiers, history_plan
+from hom.quadrature import HistoryPlan
 
-#: Converged for class probabilities (README, data/convergence): halving it changes none.
-DEFAULT_DT = 1.0 / 16.0
-#: History quadrature: "auto" (tiers from the tolerance) or "brute" (every step).
-DEFAULT_TIERS = "auto"
-#: Target relative error of the tiered history sum against the brute-force sum. Set by what the
-#: class probabilities need (README, Numerics: 1e-4 moves 2-3 of 760 paired outcomes at C and
-#: F, at most 1.0 sigma, like any rounding change does; 2e-7 was the force-level choice).
-DEFAULT_TOL = 1e-4
-#: Bessel functions in the history sum: "table" (cubic Hermite, spacing 1/32) or "exact".
-DEFAULT_BESSEL = "table"
-BESSEL_TABLE_SPACING = 1.0 / 32.0
-BESSEL_TABLE_RANGE = 512.0  # [1/k_F]; beyond it the exact functions are used
-#: History window [T_F M_e]; exp(-20) ~ 2e-9 of the force is cut (docs/model.md section 5).
-DEFAULT_HISTORY = 20.0
-#: A trajectory faster than this many free speeds (or NaN) is marked diverged and frozen.
-SPEED_LIMIT_FACTOR = 20.0
-#: Internal status of a stopped (decided) trajectory; reported as ok with its ``decided_at``.
-STATUS_DECIDED = 2
-
-_INIT_LOCK = threading.Lock()
-_LOADED: set[str] = set()
-#: What Warp's native library prints on a machine without an NVIDIA driver (not an error there).
-CUDA_DRIVER_WARNING = "Could not find or load the NVIDIA CUDA driver"
-#: Set by :func:`init_warp` when that message was seen: the run is CPU-only.
-CUDA_DRIVER_MISSING = False
-
-
-@contextlib.contextmanager
-def _native_stderr_filtered(drop: str):
-    """Capture what native code writes to file descriptor 2, pass every line on except those
-    containing ``drop``; yields a list that receives the dropped lines."""
-    dropped: list[str] = []
-    sys.stderr.flush()
-    saved = os.dup(2)
-    with tempfile.TemporaryFile(mode="w+b") as tmp:
-        os.dup2(tmp.fileno(), 2)
-        try:
-            yield dropped
-        finally:
-            sys.stderr.flush()
-            os.dup2(saved, 2)
-            os.close(saved)
-            tmp.seek(0)
-            for line in tmp.read().decode(errors="replace").splitlines(keepends=True):
-                if drop in line:
-                    dropped.append(line)
-                else:
-                    sys.stderr.write(line)
-            sys.stderr.flush()
-
-
-def device_summary(device: str, threads: int | None = None) -> str:
-    """One plain line on where a run executes, e.g. for the top of a sweep's output."""
-    if device == "cpu":
-        n = threads or default_threads()
-        why = " (no NVIDIA CUDA driver on this machine)" if CUDA_DRIVER_MISSING else ""
-        return f"running on the CPU with {n} thread{'s' if n != 1 else ''}{why}"
-    return f"running on {device}"
-
-
-def init_warp(device: str = "cpu") -> None:
-    """Initialise Warp and compile the walker kernels once, in the calling (main) thread."""
-    with _INIT_LOCK:
-        if device in _LOADED:
-            return
-        wp.config.quiet = True
-        if hasattr(wp, "LOG_WARNING"):  # Warp >= 1.12 reads log_level instead of quiet
-            wp.config.log_level = wp.LOG_ERROR if hasattr(wp, "LOG_ERROR") else wp.LOG_WARNING
-        cache = os.environ.get("HOM_KERNEL_CACHE")
-        if cache:  # CI gives a versioned path; it must be set before the first wp.init()
-            wp.config.kernel_cache_dir = cache
-        with _native_stderr_filtered(CUDA_DRIVER_WARNING) as seen:
-            wp.init()
-        global CUDA_DRIVER_MISSING
-        CUDA_DRIVER_MISSING = CUDA_DRIVER_MISSING or bool(seen)
-        from hom.kernels import walker
-
-        try:
-            wp.get_device(device)
-        except Exception:
-            raise ParameterError(f"device = {device!r} is not available here; allowed: "
-                                 + ", ".join(str(d) for d in wp.get_devices())) from None
-        wp.load_module(walker, device=device)
-        _LOADED.add(device)
-
-
-@dataclass(frozen=True)
-class Numerics:
-    """Integration settings.
-
-    dt: time step [T_F M_e]. history: memory window W [T_F M_e].
-    tiers: "auto" (coarser grids for older lags, chosen by ``tol``), "brute" (every step), or an
-    explicit tuple of (start z [T_F M_e], stride [steps]). tol: target relative force error of
-    "auto" against "brute". bessel: "table" (interpolated, error ~1e-9) or "exact" (~1e-13).
-    The brute-force reference is ``Numerics(tiers="brute", bessel="exact")``.
-    """
-
-    dt: float = DEFAULT_DT
-    history: float = DEFAULT_HISTORY
-    tiers: str | tuple = DEFAULT_TIERS
-    tol: float = DEFAULT_TOL
-    bessel: str = DEFAULT_BESSEL
-
-    def __post_init__(self):
-        if not (math.isfinite(self.dt) and 0 < self.dt <= 0.5):
-            raise ParameterError(f"dt = {self.dt!r} is out of range; allowed (0, 0.5]")
-        if not (math.isfinite(self.history) and 1.0 <= self.history <= 100.0):
-            raise ParameterError(f"history = {self.history!r} is out of range; allowed [1, 100]")
-        if not (isinstance(self.tiers, (tuple, list)) or self.tiers in ("auto", "brute")):
-            raise ParameterError(f"tiers = {self.tiers!r} is not allowed; allowed: auto, brute, or (z, stride) pairs")
-        if self.bessel not in ("table", "exact"):
-            raise ParameterError(f"bessel = {self.bessel!r} is not allowed; allowed: table, exact")
-        if not (math.isfinite(self.tol) and 1e-14 <= self.tol <= 1e-2):
-            raise ParameterError(f"tol = {self.tol!r} is out of range; allowed [1e-14, 1e-2]")
-
-    def plan(self, params: ModelParams) -> HistoryPlan:
-        tiers = self.tiers
-        if tiers == "auto":
-            tiers = auto_tiers(dt=self.dt, window=self.history, speed=max(params.speed, 0.5), tol=self.tol)
-        try:
-            return history_plan(dt=self.dt, window=self.history, memory=params.memory, tiers=tiers)
-        except ValueError as exc:
-            raise ParameterError(f"tiers: {exc}") from None
-
-    def as_dict(self) -> dict:
-        d = asdict(self)
-        d["tiers"] = self.tiers if isinstance(self.tiers, str) else [list(t) for t in self.tiers]
-        return d
-
-
-@functools.lru_cache(maxsize=4)
-def bessel_table(spacing: float = BESSEL_TABLE_SPACING, x_max: float = BESSEL_TABLE_RANGE) -> np.ndarray:
-    """Nodes x_k = k * spacing of (J0, J0', J1/x, (J1/x)') [n, 4] for cubic Hermite lookup."""
-    x = np.arange(int(round(x_max / spacing)) + 1) * spacing
-    safe = np.where(x > 0, x, 1.0)
-    j0, j1, j2 = special.j0(x), special.j1(x), special.jv(2, x)
-    j1x = np.where(x > 0, j1 / safe, 0.5)
-    dj1x = np.where(x > 0, -j2 / safe, 0.0)  # d/dx (J1/x) = -J2/x
-    return np.stack([j0, -j1, j1x, dj1x], axis=1)
-
+__all__ = ["Ensemble", "Numerics", "run_batch", "simulate", "trajectories_dataset", "quadrature_struct"]
 
 def quadrature_struct(plan: HistoryPlan, numerics: Numerics, params: ModelParams, device: str,
                       phase=None, n_drop: int = 2):
@@ -172,8 +31,6 @@ def quadrature_struct(plan: HistoryPlan, numerics: Numerics, params: ModelParams
 
     phase: bounce sign of each droplet [droplet] (+1 in phase, -1 out of phase; default all +1).
     """
-    from hom.kernels import walker
-
     q = walker.HistoryQuadrature()
     q.tier_start = wp.array(plan.tier_start, dtype=int, device=device)
     q.tier_stride = wp.array(plan.tier_stride, dtype=int, device=device)
@@ -216,8 +73,6 @@ class Ensemble:
         split_halfwidth: float = 0.0,
         phase=None,
     ):
-        from hom.kernels import walker
-
         init_warp(device)
         positions = np.ascontiguousarray(positions, dtype=np.float64)
         velocities = np.ascontiguousarray(velocities, dtype=np.float64)
@@ -288,8 +143,6 @@ class Ensemble:
     def force(self, numerics: Numerics | None = None) -> np.ndarray:
         """Wave force [trajectory, droplet, 2] on each droplet now, from the stored history,
         with this ensemble's quadrature or another one (``numerics``) over the same history."""
-        from hom.kernels import walker
-
         out = wp.zeros((self.n_traj, self.n_drop), dtype=wp.vec2d, device=self.device)
         wp.launch(walker.evaluate_force, dim=(self.n_traj, self.n_drop),
                   inputs=[self.pos, self.hist, self.step, self.params.beta, self._quadrature_for(numerics), out],
@@ -298,8 +151,6 @@ class Ensemble:
 
     def wavefield(self, x, y, *, trajectory: int = 0, numerics: Numerics | None = None) -> np.ndarray:
         """Wave height h(x, y) [len(y), len(x)] of one trajectory now; x, y [1/k_F] 1-D grids."""
-        from hom.kernels import walker
-
         xx, yy = np.meshgrid(np.asarray(x, float), np.asarray(y, float))
         pts = wp.array(np.stack([xx.ravel(), yy.ravel()], -1), dtype=wp.vec2d, device=self.device)
         out = wp.zeros(pts.shape[0], dtype=wp.float64, device=self.device)
@@ -316,16 +167,6 @@ class Ensemble:
     def memory_bytes_per_trajectory(self) -> int:
         """Device memory per trajectory: the history ring dominates (16 bytes per droplet-step)."""
         return 16 * self.n_drop * (self.plan.capacity + 6) + 4 * (1 + 2 * self.n_drop)
-
-
-def record_schedule(t_end: float, dt: float, record_every: float):
-    """(total steps, record steps): every ``record_every`` from t = 0, and the last step."""
-    n_total = int(round(t_end / dt))
-    if not math.isclose(n_total * dt, t_end, rel_tol=0, abs_tol=1e-9 * max(1.0, t_end)):
-        raise ParameterError(f"t_end = {t_end} must be a multiple of dt = {dt}")
-    every = max(1, int(round(record_every / dt)))
-    marks = sorted(set(range(0, n_total + 1, every)) | {n_total})
-    return n_total, marks
 
 
 def _run_shard(params, positions, velocities, numerics, device, marks, split_flip, split_halfwidth, early_stop,
@@ -356,7 +197,7 @@ def _run_shard(params, positions, velocities, numerics, device, marks, split_fli
                 pos, vel, params, history=numerics.history, split_done=split_done, split_halfwidth=split_halfwidth)
             if np.any(new):
                 decided_step[new] = step
-                status[new] = STATUS_DECIDED
+                status[new] = status_codes.DECIDED
                 wp.copy(ens.status, wp.array(status, dtype=int, device=ens.device))
         if step in record:
             k = record[step]
@@ -365,13 +206,9 @@ def _run_shard(params, positions, velocities, numerics, device, marks, split_fli
             ahead = ((step - decided_step) * numerics.dt)[:, None, None]
             pos = np.where(stopped[:, None, None], pos + vel * ahead, pos)
             pos_rec[:, :, k], vel_rec[:, :, k] = pos, vel
-    status = np.where(status == STATUS_DECIDED, 0, status)
+    status = np.where(status == status_codes.DECIDED, 0, status)
     decided_at = np.where(decided_step >= 0, decided_step * numerics.dt, np.nan)
     return pos_rec, vel_rec, status, decided_at
-
-
-def default_threads() -> int:
-    return max(1, os.cpu_count() or 1)
 
 
 def run_batch(
@@ -473,23 +310,17 @@ def simulate(
 
 
 def trajectories_dataset(pos, vel, status, times, params: ModelParams, numerics: Numerics) -> xr.Dataset:
-    from hom.cf import LENGTH, SPEED, TIME, model_attrs
-
+    """Trajectories as a Dataset: x, y, vx, vy [trajectory, droplet, time] and status
+    [trajectory] (attributes from :mod:`hom.variables`); parameters and numerics as attributes."""
     dims = ("trajectory", "droplet", "time")
+    data = {"x": pos[..., 0], "y": pos[..., 1], "vx": vel[..., 0], "vy": vel[..., 1]}
     ds = xr.Dataset(
-        {
-            "x": (dims, pos[..., 0], model_attrs("droplet x position", LENGTH)),
-            "y": (dims, pos[..., 1], model_attrs("droplet y position", LENGTH)),
-            "vx": (dims, vel[..., 0], model_attrs("droplet x velocity", SPEED)),
-            "vy": (dims, vel[..., 1], model_attrs("droplet y velocity", SPEED)),
-            "status": ("trajectory", status.astype(np.int8), {
-                "units": "1", "long_name": "integration status",
-                "flag_values": np.array([0, 1], dtype=np.int8), "flag_meanings": "ok diverged"}),
-        },
+        {name: (dims, value, variables.attrs(name)) for name, value in data.items()}
+        | {"status": ("trajectory", status.astype(np.int8), variables.attrs("status"))},
         coords={
-            "trajectory": ("trajectory", np.arange(pos.shape[0]), {"units": "1", "long_name": "trajectory index"}),
-            "droplet": ("droplet", np.arange(pos.shape[1]), {"units": "1", "long_name": "droplet index"}),
-            "time": ("time", np.asarray(times, dtype=float), model_attrs("time", TIME)),
+            "trajectory": ("trajectory", np.arange(pos.shape[0]), variables.attrs("trajectory")),
+            "droplet": ("droplet", np.arange(pos.shape[1]), variables.attrs("droplet")),
+            "time": ("time", np.asarray(times, dtype=float), variables.attrs("time")),
         },
         attrs={
             **{k: float(v) for k, v in params.as_dict().items()},

@@ -17,11 +17,24 @@ import numpy as np
 
 from hom.errors import ParameterError
 
-R1 = 100.0  # distance of droplet 1 from the origin [1/k_F] (the paper's 100/2pi lambda_F)
-TWO_PI = 2.0 * math.pi
+from hom.cf import LAMBDA_F
+
+#: The paper's experiment (docs/model.md section 5.1): droplet 1 starts R1 [1/k_F] from the origin
+#: (the paper's 100/2pi lambda_F), the paths cross at ANGLE_DEG, tau runs over [0, TAU_MAX]
+#: [lambda_F] in TAU_COUNT steps, REALISATIONS jittered launches per tau, runs end at T_END [T_F M_e].
+R1 = 100.0
+ANGLE_DEG = 90.0
+TAU_MAX = 18.0 / LAMBDA_F
+TAU_COUNT = 19
+REALISATIONS = 90
+T_END = 250.0
+#: Half width [lambda_F] of the ad hoc beam splitter's strip |x| < halfwidth (section 5.4).
+SPLITTER_HALFWIDTH = 0.5
+#: Initial distance [lambda_F] of the parallel-walker experiment.
+PARALLEL_SEPARATION = 1.2
 
 
-def nominal_launch(tau: float, speed: float, *, r1: float = R1, angle_deg: float = 90.0):
+def nominal_launch(tau: float, speed: float, *, r1: float = R1, angle_deg: float = ANGLE_DEG):
     """Positions and velocities [droplet, 2] without jitter for path difference tau [1/k_F]."""
     if not (0.0 <= tau < r1):
         raise ParameterError(f"tau = {tau:g} is out of range; allowed [0, r1 = {r1:g})")
@@ -48,7 +61,7 @@ def disk_jitter(seed: int, index: np.ndarray, n_droplets: int, diameter: float) 
         rng = np.random.default_rng([int(seed), int(g)])
         u = rng.random((n_droplets, 2))
         radius = 0.5 * diameter * np.sqrt(u[:, 0])
-        theta = TWO_PI * u[:, 1]
+        theta = 2.0 * math.pi * u[:, 1]
         out[k, :, 0] = radius * np.cos(theta)
         out[k, :, 1] = radius * np.sin(theta)
     return out
@@ -70,7 +83,7 @@ def hom_launch(
     seed: int,
     realisations: np.ndarray,
     r1: float = R1,
-    angle_deg: float = 90.0,
+    angle_deg: float = ANGLE_DEG,
     jitter: bool = True,
     aim: bool = True,
 ):
@@ -87,7 +100,7 @@ def hom_launch(
     positions = np.broadcast_to(pos, (n, 2, 2)).copy()
     velocities = np.broadcast_to(vel, (n, 2, 2)).copy()
     if jitter:
-        positions += disk_jitter(seed, realisations, 2, TWO_PI * d_hat)
+        positions += disk_jitter(seed, realisations, 2, LAMBDA_F * d_hat)
         if aim:
             velocities = aimed_at_origin(positions, speed)
     return positions, velocities

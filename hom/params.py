@@ -14,9 +14,11 @@ import functools
 import math
 from dataclasses import dataclass, field
 
+import numpy as np
 from scipy import integrate, optimize, special
 
 from hom.errors import ParameterError
+from hom.paper import PAPER_POINTS, PAPER_PRINTED_D_HAT
 
 G = 9.81  # gravitational acceleration [m/s^2]
 #: The wave-amplitude prefactor hom decided by calibration against the paper (README, "The
@@ -331,20 +333,19 @@ def from_bath(
     )
 
 
-#: The paper's six parameter points (panels a-f of its dip figure), on its diameter curves: the
-#: d_hat it prints are d / lambda_F rounded to two digits (0.9 / 4.75 = 0.1895 -> 0.19, 1.0 / 4.75
-#: = 0.2105 -> 0.21, 0.6 / 4.75 = 0.1263 -> 0.13), so a point is defined by its diameter and Gamma.
-#: C is not stated there.
-PAPER_POINTS: dict[str, dict[str, float]] = {
-    "A": {"diameter_mm": 0.9, "gamma_ratio": 0.86},
-    "B": {"diameter_mm": 1.0, "gamma_ratio": 0.77},
-    "C": {"diameter_mm": 0.6, "gamma_ratio": 0.88},
-    "D": {"diameter_mm": 1.0, "gamma_ratio": 0.88},
-    "E": {"diameter_mm": 0.9, "gamma_ratio": 0.85},
-    "F": {"diameter_mm": 0.9, "gamma_ratio": 0.90},
-}
-#: The d_hat the paper prints for each point (two digits), for labels and for comparison only.
-PAPER_PRINTED_D_HAT = {"A": 0.19, "B": 0.21, "C": 0.13, "D": 0.21, "E": 0.19, "F": 0.19}
+def bath_curves(*, drags=(0.17, 0.33), diameters_mm=(0.6, 0.7, 0.8, 0.9, 1.0), gammas=None, **bath_kwargs):
+    """(kappa, beta) along Gamma for each (C, d): {(C, d): (kappa array, beta array, Gamma array)}."""
+    gammas = np.linspace(0.5, 0.985, 120) if gammas is None else np.asarray(gammas)
+    out = {}
+    for c in drags:
+        for d in diameters_mm:
+            ks, bs = [], []
+            for g in gammas:
+                p = from_bath(diameter_mm=d, gamma_ratio=float(g), drag=c, **bath_kwargs).params
+                ks.append(p.kappa)
+                bs.append(p.beta)
+            out[(c, d)] = (np.array(ks), np.array(bs), gammas)
+    return out
 
 
 def paper_table(drags=(0.17, 0.33), a_As=(math.sqrt(2.0), 1.7), *, printed_d_hat: bool = False) -> list[dict]:

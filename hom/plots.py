@@ -10,9 +10,11 @@ import math
 import matplotlib.pyplot as plt
 import numpy as np
 
-from hom.analysis import CLASSES, TAU_MAX_PAPER, classes_seen, probabilities
+from hom.cf import LAMBDA_F
 
-LAMBDA_F = 2.0 * math.pi
+from hom.analysis import (CLASSES, PROMENADE_TAIL, TAU_MAX_PAPER, classes_seen, comoving_offsets, dip_table,
+                          probabilities, tail, unbinding_grid)
+
 
 #: Line styles of the paper's dip figure: promenading red, orbiting green, chasing blue.
 CLASS_STYLE = {
@@ -79,24 +81,27 @@ def _draw_dips(ax, pk, tau, *, show_unresolved: bool = True):
     ax.set_ylim(-0.05, 1.05)
 
 
-def calibration_score_figure(rows: list[dict], *, chosen: float | None = None):
-    """The calibration map: total score (class + dip, 0 ... 2) against a_A, one panel per paper
-    point, one line per drag C (rows from hom.analysis.calibration_table)."""
+def calibration_score_figure(rows: list[dict], *, chosen: float | None = None, min_beta: float = 3.0):
+    """The whole calibration map: each point's score (the paper's classes' mass in the paper's
+    dip windows, 0 ... 1, with its standard error) against a_A, one line per drag C; candidates
+    below ``min_beta`` hollow. rows: :func:`hom.calibration.score_table`."""
     letters = sorted({r["paper_point"] for r in rows})
     fig, axes = plt.subplots(2, int(math.ceil(len(letters) / 2)), figsize=(10.5, 5.2), sharex=True, sharey=True,
                              squeeze=False)
     for ax, letter in zip(axes.flat, letters):
-        for drag, color in ((0.17, "gold"), (0.33, "darkred")):
-            pts = sorted((r["a_A"], r["total"], r["class_score"]) for r in rows
+        for drag, color in ((0.17, "goldenrod"), (0.33, "darkred")):
+            pts = sorted((r["a_A"], r["score"], r["error"], r["beta"]) for r in rows
                          if r["paper_point"] == letter and abs(r["drag"] - drag) < 1e-9)
             if pts:
-                a, tot, cls = np.array(pts).T
-                ax.plot(a, tot, "o-", color=color, label=f"C = {drag}: total")
-                ax.plot(a, cls, "x:", color=color, lw=0.8, label=f"C = {drag}: classes only")
+                a, score, err, beta = np.array(pts).T
+                ax.errorbar(a, score, yerr=err, fmt="-", color=color, lw=1, capsize=2, label=f"C = {drag}")
+                ok = beta >= min_beta
+                ax.plot(a[ok], score[ok], "o", color=color, ms=4)
+                ax.plot(a[~ok], score[~ok], "o", mfc="none", color=color, ms=4)
         if chosen is not None:
             ax.axvline(chosen, color="k", lw=0.8, ls="--")
         ax.set_title(f"point {letter}", fontsize=9)
-        ax.set_ylim(-0.05, 2.05)
+        ax.set_ylim(-0.02, 1.02)
     for ax in axes[-1]:
         ax.set_xlabel("a_A")
     for ax in axes[:, 0]:
@@ -107,13 +112,13 @@ def calibration_score_figure(rows: list[dict], *, chosen: float | None = None):
 
 def candidate_dips_figure(ds, pairs: dict):
     """Small multiples: for each paper point, the chosen candidate's P(class | tau) beside the
-    runner-up's. pairs: {letter: (chosen point index, runner-up point index or None)} in ``ds``."""
+    other C's. pairs: {letter: (chosen point index, other index or None)} in ``ds``."""
     prob = probabilities(ds)
     tau = ds.tau.values
     fig, axes = plt.subplots(len(pairs), 2, figsize=(8.4, 2.3 * len(pairs)), sharex=True, sharey=True,
                              squeeze=False)
     for row, (letter, (best, runner)) in enumerate(sorted(pairs.items())):
-        for col, (k, what) in enumerate(((best, "chosen"), (runner, "runner-up"))):
+        for col, (k, what) in enumerate(((best, "chosen"), (runner, "other C"))):
             ax = axes[row, col]
             if k is None:
                 ax.axis("off")
@@ -155,39 +160,12 @@ def trajectory_figure(cases: dict, *, ncols: int = 4, d_hat: float | None = None
     return fig
 
 
-#: Fraction of a run, at its end, in which the promenading panels show the pair's motion.
-PROMENADE_TAIL = 0.3
-
-
-def _tail(n: int, last: float) -> slice:
-    """The last fraction of n samples (at least 8)."""
-    return slice(n - max(8, int(last * n)), n)
-
-
-def comoving_offsets(x, y, *, last: float = PROMENADE_TAIL):
-    """Each droplet's offset from the centre of mass over the last fraction of a run, in the
-    frame of travel: (along, across) [droplet, time] in 1/k_F, 'along' on the net COM
-    displacement. Mirror-symmetric (symmetric) promenaders move only across; asymmetric ones
-    also along (they take turns to lead), or their COM wanders across its line."""
-    sl = _tail(x.shape[1], last)
-    px, py = x[:, sl], y[:, sl]
-    cx, cy = px.mean(axis=0), py.mean(axis=0)
-    track = np.array([cx[-1] - cx[0], cy[-1] - cy[0]])
-    track = track / max(np.linalg.norm(track), 1e-300)
-    normal = np.array([-track[1], track[0]])
-    # the COM's own sideways wander about its straight line, added to the droplets' offsets
-    t = np.arange(len(cx))
-    fit_x, fit_y = np.polyval(np.polyfit(t, cx, 1), t), np.polyval(np.polyfit(t, cy, 1), t)
-    dx, dy = px - fit_x, py - fit_y
-    return dx * track[0] + dy * track[1], dx * normal[0] + dy * normal[1]
-
-
 def _promenade_inset(ax, x, y):
     """The centre-of-mass path, and an inset of the droplets in the frame that travels with the
     pair's straight line: mirror-image strokes for a symmetric promenade, loops for an asymmetric one."""
     cx, cy = x.mean(axis=0) / LAMBDA_F, y.mean(axis=0) / LAMBDA_F
-    tail = _tail(x.shape[1], PROMENADE_TAIL)
-    ax.plot(cx[tail], cy[tail], color="k", lw=0.8, ls="--", label="centre of mass")
+    last = tail(x.shape[1], PROMENADE_TAIL)
+    ax.plot(cx[last], cy[last], color="k", lw=0.8, ls="--", label="centre of mass")
     inset = ax.inset_axes([0.58, 0.04, 0.4, 0.4])
     along, across = comoving_offsets(x, y)
     for j, color in zip(range(2), ("tab:blue", "tab:orange")):
@@ -197,23 +175,6 @@ def _promenade_inset(ax, x, y):
     inset.tick_params(labelsize=5)
 
 
-def bath_curves(*, drags=(0.17, 0.33), diameters_mm=(0.6, 0.7, 0.8, 0.9, 1.0), gammas=None, **bath_kwargs):
-    """(kappa, beta) along Gamma for each (C, d): {(C, d): (kappa array, beta array, Gamma array)}."""
-    from hom.params import from_bath
-
-    gammas = np.linspace(0.5, 0.985, 120) if gammas is None else np.asarray(gammas)
-    out = {}
-    for c in drags:
-        for d in diameters_mm:
-            ks, bs = [], []
-            for g in gammas:
-                p = from_bath(diameter_mm=d, gamma_ratio=float(g), drag=c, **bath_kwargs).params
-                ks.append(p.kappa)
-                bs.append(p.beta)
-            out[(c, d)] = (np.array(ks), np.array(bs), gammas)
-    return out
-
-
 def _edges(centres: np.ndarray) -> np.ndarray:
     """Cell edges around sorted cell centres (for pcolormesh)."""
     c = np.asarray(centres, dtype=float)
@@ -221,18 +182,6 @@ def _edges(centres: np.ndarray) -> np.ndarray:
         return np.array([c[0] * 0.9, c[0] * 1.1])
     mid = 0.5 * (c[1:] + c[:-1])
     return np.concatenate([[2 * c[0] - mid[0]], mid, [2 * c[-1] - mid[-1]]])
-
-
-def unbinding_grid(parallel):
-    """(kappa values, beta values, fraction [beta, kappa] of initially parallel walkers that end
-    uncorrelated) from a parallel-experiment dataset on a kappa x beta grid."""
-    prob = probabilities(parallel).probability.sel(outcome_class="uncorrelated").isel(tau=0).values
-    kap, bet = parallel.kappa.values, parallel.beta.values
-    ks, bs = np.unique(kap), np.unique(bet)
-    grid = np.full((len(bs), len(ks)), np.nan)
-    for p, k, b in zip(prob, kap, bet):
-        grid[np.searchsorted(bs, b), np.searchsorted(ks, k)] = float(p)
-    return ks, bs, grid
 
 
 def parameter_space_figure(curves: dict, *, sweeps=(), parallel=None, ax=None):
@@ -360,8 +309,6 @@ def _shared_legend(fig, axes, *, fontsize: float = 7, bottom: float = 0.1):
 def angle_figure(ds, *, point: int = 0):
     """Dips against the crossing angle (a sweep with an angle axis): left, each dip's tau
     (marker area ~ depth, colour by the class that fills it most); right, its depth."""
-    from hom.analysis import dip_table
-
     name = str(ds.point_name.values[point])
     rows = [r for r in dip_table(ds) if r["point"] == name and r["depth"] > 0]
     fig, (left, right) = plt.subplots(1, 2, figsize=(9.0, 3.6))
@@ -385,6 +332,5 @@ def angle_figure(ds, *, point: int = 0):
     return fig
 
 
-__all__ = ["dip_figure", "trajectory_figure", "bath_curves", "parameter_space_figure", "wavefield_figure",
-           "phase_figure", "angle_figure", "comoving_offsets", "calibration_score_figure",
-           "candidate_dips_figure", "TAU_MAX_PAPER"]
+__all__ = ["dip_figure", "trajectory_figure", "parameter_space_figure", "wavefield_figure",
+           "phase_figure", "angle_figure", "calibration_score_figure", "candidate_dips_figure"]

@@ -13,10 +13,11 @@ nodes of a tier never move as time advances. One tier of stride 1 is the brute-f
 
 import warp as wp
 
+from hom.kernels import status
 from hom.kernels.bessel import bessel_j0_j1x
 
-STATUS_OK = wp.constant(0)
-STATUS_DIVERGED = wp.constant(1)
+STATUS_OK = wp.constant(status.OK)
+STATUS_DIVERGED = wp.constant(status.DIVERGED)
 
 
 @wp.struct

@@ -5,6 +5,8 @@
 #     text_representation:
 #       extension: .py
 #       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.8
 #   kernelspec:
 #     display_name: Python 3 (ipykernel)
 #     language: python
@@ -15,25 +17,23 @@
 # # Calibration: which unstated constants reproduce the paper at A–F?
 #
 # The paper does not state the drag coefficient C of each point or the prefactor a_A of the
-# wave amplitude (nor α: hom uses the growth-rate α; docs/model.md §3). Two passes, both
-# defined before they ran (`tools/make_calibration.py`):
+# wave amplitude (nor α: hom uses the growth-rate α; docs/model.md §3). Score and decision rule
+# (`hom.calibration`) were committed before the runs:
 #
-# * coarse (`data/presets/calibration.toml`): a_A on 13 values in [1, 3], C ∈ {0.17, 0.33}, all
-#   six points, the paper's 19 τ, 10 realisations;
-# * fine (`calibration_fine.toml`): the coarse choice and its two grid neighbours, both C,
-#   30 realisations, another seed.
-#
-# Score per candidate (`hom.analysis.agreement_score`): the Jaccard index of the classes seen
-# (probability > 20 % at some τ, the paper's marker rule) against the paper's, plus the Dice
-# agreement of the dips (≥ 0.2 deep) with the paper's dip positions (±0.3 λ_F; A: within
-# 0 < τ ≲ 1; E, F: two dips at unstated places); 0 … 2. Decision rule
-# (`hom.analysis.choose_constants`): one a_A for all points, maximising the sum over points of
-# each point's best score over C; then C per point. The classifier and the numerics are the same
-# for every candidate and were not tuned to the paper.
+# * a **feature** is one statement of the paper's text — a class (D: both chaser kinds together)
+#   and a τ window (the stated position ± 0.3 λ_F; A: 0 < τ ≲ 1; E, F: the best-placed window of
+#   four τ). Its value is the mean probability of the class inside the window, so a class earns
+#   a dip only where it fills it; a point's score is the mean over its features (0 … 1), with a
+#   binomial standard error;
+# * candidates only where β ≥ 3 (the paper ran nothing below);
+# * coarse pass (`calibration.toml`: nine a_A in [1.4, 2.8] × both C, 10 realisations); the
+#   finalists — its best a_A and the two grid neighbours, both C, every point — at **90
+#   realisations** (`calibration_final.toml`, another seed) decide a_A (largest total) and then
+#   C per point; every margin is given in standard errors.
 
 # %% tags=["parameters"]
 DATASET = "../data/calibration.nc"  # coarse pass
-FINE = "../data/calibration_fine.nc"  # fine pass
+FINE = "../data/calibration_final.nc"  # finalists
 REGENERATE = False  # True: (re)run the full-scale sweeps first (resumable; see README for times)
 FIGURES = None  # a folder to save the figures in
 
@@ -41,55 +41,61 @@ FIGURES = None  # a folder to save the figures in
 # %%
 if REGENERATE:
     from hom.config import load_preset
-    from hom.sweep import run_sweep
+    from hom.runner import run_sweep
 
     run_sweep(load_preset("calibration"), DATASET, resume=True)
-    run_sweep(load_preset("calibration_fine"), FINE, resume=True)
+    run_sweep(load_preset("calibration_final"), FINE, resume=True)
 
 # %%
 from pathlib import Path  # noqa: E402
 
 import pandas as pd  # noqa: E402
 
-import hom.analysis as analysis  # noqa: E402
+import hom.calibration as calibration  # noqa: E402
 import hom.plots as plots  # noqa: E402
-
-coarse = analysis.open_sweep(DATASET)
-rows = analysis.calibration_table(coarse)
-choice = analysis.choose_constants(rows)
-print("coarse pass: a_A =", round(choice["a_A"], 4))
-totals = pd.DataFrame(choice["totals"], index=["total score", "class score", "family score", "points"]).T
-totals.round(2)
+from hom.analysis import open_sweep  # noqa: E402
 
 # %% [markdown]
-# The whole coarse map: score against a_A at every point, for both C (dashed line: the choice).
+# ## Coarse pass: the whole map
 
 # %%
-fig = plots.calibration_score_figure(rows, chosen=choice["a_A"])
+coarse = open_sweep(DATASET)
+rows = calibration.score_table(coarse)
+coarse_choice, finalists = calibration.finalists(rows, grid=sorted({r["a_A"] for r in rows}))
+totals = calibration.totals(rows)
+pd.DataFrame([{"a_A": a, "total": t["total"], "error": t["error"],
+               **{f"{k} (C)": f"{p['score']:.2f} ({p['drag']:g})" for k, p in t["picks"].items()}}
+              for a, t in totals.items()])
+
+# %%
+fig = plots.calibration_score_figure(rows, chosen=coarse_choice)
 if FIGURES:
-    fig.savefig(Path(FIGURES) / "calibration_map.png", dpi=130)
+    fig.savefig(Path(FIGURES) / "calibration_map.png", dpi=120)
+print(f"coarse choice a_A = {coarse_choice:g}; finalists {finalists}")
 
 # %% [markdown]
-# The fine pass around the coarse choice decides.
+# ## Finalists at 90 realisations: the decision and its margins
 
 # %%
-fine = analysis.open_sweep(FINE)
-fine_rows = analysis.calibration_table(fine)
-final = analysis.choose_constants(fine_rows)
-print("fine pass: a_A =", round(final["a_A"], 4))
-pd.DataFrame(final["points"]).T
+fine = open_sweep(FINE)
+fine_rows = calibration.score_table(fine)
+choice = calibration.choose(fine_rows, coarse_choice)
+pd.DataFrame([{"point": k, "C": p["drag"], "score": p["score"], "error": p["error"],
+               "other C": p.get("other_drag"), "its score": p.get("other_score"),
+               "margin (sigma)": p["drag_margin_sigma"]} for k, p in choice["points"].items()])
 
 # %%
-table = pd.DataFrame(fine_rows)
-for col in ("classes_seen", "paper_classes"):
-    table[col] = table[col].map(", ".join)
-table[["paper_point", "drag", "a_A", "beta", "classes_seen", "paper_classes", "dip_taus", "paper_dip_taus",
-       "class_score", "dip_score", "total"]].round(3)
-
-# %% [markdown]
-# Each point's chosen candidate beside its runner-up (the best other (a_A, C) of the fine pass).
+print(f"a_A = {choice['a_A']:g}: total {choice['total']:.3f} +- {choice['error']:.3f}; "
+      f"over {choice.get('runner_up_a_A')} by {choice.get('a_A_margin_sigma', float('nan')):.1f} sigma")
+print("within 2 sigma:", calibration.undecided(choice) or "none")
 
 # %%
-fig = plots.candidate_dips_figure(fine, analysis.chosen_and_runner_up(fine, fine_rows, final))
+names = [str(n) for n in fine.point_name.values]
+pairs = {}
+for letter, p in choice["points"].items():
+    other = next((r["index"] for r in fine_rows if r["paper_point"] == letter and abs(r["a_A"] - choice["a_A"]) < 1e-9
+                  and abs(r["drag"] - p["drag"]) > 1e-9), None)
+    pairs[letter] = (names.index(p["name"]), other)
+fig = plots.candidate_dips_figure(fine, pairs)
 if FIGURES:
     fig.savefig(Path(FIGURES) / "calibration_candidates.png", dpi=110)

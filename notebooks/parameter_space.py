@@ -43,11 +43,12 @@ import pandas as pd  # noqa: E402
 
 import hom.analysis as analysis  # noqa: E402
 import hom.plots as plots  # noqa: E402
+from hom.params import bath_curves  # noqa: E402
 
 sweeps = [analysis.open_sweep(p) for p in SWEEPS]
 parallel = analysis.open_sweep(PARALLEL) if PARALLEL else None
 a_A = float(sweeps[0].a_A.values[0])  # the bath curves move with the wave-amplitude prefactor
-fig = plots.parameter_space_figure(plots.bath_curves(a_A=a_A), sweeps=sweeps, parallel=parallel)
+fig = plots.parameter_space_figure(bath_curves(a_A=a_A), sweeps=sweeps, parallel=parallel)
 if FIGURE:
     fig.savefig(FIGURE, dpi=150)
 

@@ -39,13 +39,14 @@ if REGENERATE:
 # %%
 import hom.analysis as analysis  # noqa: E402
 import hom.plots as plots  # noqa: E402
+import hom.rerun as rerun  # noqa: E402
 
 cases, sources = {}, {}
 for path in DATASETS:
     ds = analysis.open_sweep(path)
     for label, (p, t, r) in analysis.representatives(ds).items():
         if label not in cases:
-            x, y, _ = analysis.resimulate(ds, p, t, r, every=EVERY)
+            x, y, _ = rerun.resimulate(ds, p, t, r, every=EVERY)
             cases[label] = (x, y, float(ds.d_hat.values[p]))  # the panel's droplet diameter bar
             sources[label] = (path, str(ds.point_name.values[p]), float(ds.tau.values[t]), r)
 for label, src in sources.items():
@@ -68,5 +69,5 @@ ds = analysis.open_sweep(path)
 p, t, r = analysis.representatives(ds)[label] if label in analysis.representatives(ds) else (0, 0, 0)
 cfg = analysis.config_of(ds)
 time = WAVE_TIME if WAVE_TIME is not None else cfg["run"]["t_end"]
-x, y, h, pos = analysis.wavefield_at(ds, p, t, r, time=time)
+x, y, h, pos = rerun.wavefield_at(ds, p, t, r, time=time)
 fig = plots.wavefield_figure(x, y, h, pos, title=f"{label}, t = {time:g}")

@@ -12,6 +12,7 @@ import pytest  # noqa: E402
 
 @pytest.fixture(scope="session")
 def point_c():
-    from hom.params import PAPER_POINTS, from_bath
+    from hom.paper import PAPER_POINTS
+    from hom.params import from_bath
 
     return from_bath(**PAPER_POINTS["C"], drag=0.17).params

@@ -3,9 +3,11 @@
 import numpy as np
 import pytest
 
-from hom.engine import DEFAULT_TOL, Ensemble, Numerics
+from hom.engine import Ensemble, Numerics
+from hom.numerics import DEFAULT_TOL
 from hom.launch import hom_launch
-from hom.params import PAPER_POINTS, from_bath
+from hom.paper import PAPER_POINTS
+from hom.params import from_bath
 
 def _max_relative_force_error(params, pos, vel, *, checks, every, candidates, dt=1 / 64):
     # the stored history is the brute-force run's; each candidate sums the same history
@@ -62,14 +64,21 @@ def test_bessel_table_alone_is_far_more_accurate():
 
 
 def test_tiered_quadrature_within_its_tolerance_in_bound_states():
-    # late-time bound pairs of the paper preset (data/paper.nc): a large orbit at C, symmetric
-    # promenaders at F, a circular chaser at F; run with the brute-force sum, then compared
+    """Late-time bound pairs of the shipped paper dataset (the first settled large orbit,
+    symmetric promenader and circular chaser of data/paper.nc), stepped with the brute-force
+    sum, then the tiered sums compared with it."""
+    from pathlib import Path
+
+    from hom.analysis import open_sweep, representatives
     from hom.config import load_preset
-    from hom.sweep import Chunk, chunk_launch, point_params
+    from hom.plan import Chunk, chunk_launch, point_params
 
     cfg = load_preset("paper")
+    cases = representatives(open_sweep(Path(__file__).resolve().parents[1] / "data" / "paper.nc"))
     dt = cfg.section("run")["dt"]
-    for point, tau, realisation in ((2, 7, 34), (5, 0, 0), (5, 9, 42)):
+    chosen = [cases[c] for c in ("orbit_large", "promenade_symmetric", "chase_circular") if c in cases]
+    assert len(chosen) >= 2
+    for point, tau, realisation in chosen:
         p = point_params(cfg, point)
         pos, vel, _ = chunk_launch(cfg, Chunk(point, tau, realisation, realisation + 1))
         worst = {}
@@ -83,5 +92,4 @@ def test_tiered_quadrature_within_its_tolerance_in_bound_states():
                 worst[tol] = max(worst.get(tol, 0.0), float(err.max()))
             r, _, _ = ens.state()
             assert np.linalg.norm(r[0, 0] - r[0, 1]) < 30.0  # still bound
-        print(point, worst)
         assert all(w <= GUARD * tol for tol, w in worst.items()), (point, worst)

@@ -51,12 +51,11 @@ def _synthetic_sweep(codes):
 
 
 def test_probabilities_and_marker_rule():
-    rng = np.random.default_rng(0)
     codes = np.zeros((2, 5, 10), dtype=np.int8)
     codes[0, 2, :3] = Outcome.ORBIT_SMALL  # 30 % at one tau: seen
     codes[0, 3, :2] = Outcome.PROMENADE_SYMMETRIC  # 20 %: not above 20 %
     codes[0, 3, 2:3] = Outcome.PROMENADE_ASYMMETRIC  # family promenading: 30 %: seen as family
-    codes[1] = rng.integers(0, 1, size=(5, 10))
+    codes[1] = Outcome.UNCORRELATED  # the second point: uncorrelated only
     ds = _synthetic_sweep(codes)
     p = probabilities(ds)
     assert float(p.probability.sel(outcome_class="orbit_small")[0, 2]) == pytest.approx(0.3)
@@ -67,17 +66,8 @@ def test_probabilities_and_marker_rule():
     assert seen["P1"] == {"classes": [], "families": []}
 
 
-def test_agreement_score():
-    from hom.analysis import agreement_score
-
-    assert agreement_score(["orbit_small", "orbit_large"], "C") == {"class_score": 1.0, "family_score": 1.0}
-    s = agreement_score(["orbit_large", "chase_circular"], "C")
-    assert s["class_score"] == pytest.approx(1 / 3) and s["family_score"] == pytest.approx(0.5)
-    assert agreement_score([], "A") == {"class_score": 0.0, "family_score": 0.0}
-
-
 def test_comoving_offsets_separate_the_promenading_modes():
-    from hom.plots import comoving_offsets
+    from hom.analysis import comoving_offsets
 
     t = np.linspace(0, 60, 241)
     lf = 2 * np.pi
@@ -94,38 +84,8 @@ def test_comoving_offsets_separate_the_promenading_modes():
     assert np.ptp(across[0]) < 1e-9
 
 
-def test_dip_score_matches_stated_positions():
-    from hom.analysis import agreement_score, dip_score
-
-    assert dip_score([1.0, 2.2], "C") == 1.0
-    assert dip_score([0.95, 2.55], "C") == pytest.approx(2 * 1 / 4)  # 2.55 is 0.35 from 2.2
-    assert dip_score([], "C") == 0.0
-    assert dip_score([0.0, 0.9, 2.0], "A") == pytest.approx(2 * 1 / 4)  # one of three within 0 < tau <~ 1
-    assert dip_score([0.3, 2.1], "E") == 1.0  # positions unstated: two dips match two
-    assert dip_score([0.3], "F") == pytest.approx(2 / 3)
-    s = agreement_score(["orbit_small", "orbit_large"], "C", [1.1, 2.2])
-    assert s["total"] == pytest.approx(2.0) and s["dip_score"] == 1.0
-
-
-def test_decision_rule_one_a_A_for_all_points_and_C_per_point():
-    from hom.analysis import choose_constants, fine_grid
-
-    def row(letter, a_A, drag, total, cls=0.5):
-        return {"paper_point": letter, "a_A": a_A, "drag": drag, "total": total, "class_score": cls,
-                "family_score": cls, "dip_score": total - cls, "classes_seen": [], "dip_taus": [], "beta": 4.0}
-
-    rows = [row("A", 1.0, 0.17, 2.0), row("A", 1.7, 0.33, 1.5), row("A", 1.7, 0.17, 0.2),
-            row("B", 1.0, 0.17, 0.0), row("B", 1.7, 0.17, 1.8), row("B", 1.7, 0.33, 1.9)]
-    c = choose_constants(rows)
-    assert c["a_A"] == 1.7  # 1.5 + 1.9 beats 2.0 + 0.0
-    assert c["points"]["A"]["drag"] == 0.33 and c["points"]["B"]["drag"] == 0.33
-    assert c["points"]["A"]["own_best_a_A"] == 1.0  # A alone would prefer another a_A
-    assert fine_grid([1.0, 1.55, 1.7, 1.85, 3.0], 1.7) == [1.55, 1.7, 1.85]
-    assert fine_grid([1.0, 1.55, 1.7], 1.0) == [1.0, 1.55]
-
-
 def test_held_out_cases_are_looked_up_at_the_nearest_tau():
-    from hom.analysis import held_out_table
+    from hom.calibration import held_out_table
 
     codes = np.zeros((1, 19, 10), dtype=np.int8)
     tau = np.linspace(0, 18 / (2 * np.pi), 19)

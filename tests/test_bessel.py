@@ -3,7 +3,7 @@ import pytest
 import warp as wp
 from scipy import special
 
-from hom.engine import init_warp
+from hom.device import init_warp
 from hom.kernels.bessel import bessel_j0, bessel_j0_j1x, bessel_j1
 
 

@@ -5,7 +5,7 @@ from hom.engine import Numerics, simulate
 from hom.errors import ParameterError
 from hom.launch import hom_launch, nominal_launch
 from hom.params import ModelParams
-from reference import ReferenceWalkers
+from hom.reference import ReferenceWalkers
 
 
 def _final(ds):
@@ -29,7 +29,7 @@ def test_free_walker_relaxes_to_V(alpha_hat):
 
 @pytest.mark.parametrize("tol, bound", [(2e-7, 1e-6), (None, None)])
 def test_free_walker_at_V_stays_at_V_and_straight(tol, bound):
-    from hom.engine import DEFAULT_TOL
+    from hom.numerics import DEFAULT_TOL
 
     p = ModelParams(kappa=0.9, beta=5.0, alpha_hat=0.002, memory=5.0)
     kw = {} if tol is None else {"tol": tol}

@@ -5,7 +5,8 @@ import pytest
 from scipy import integrate, special
 
 from hom.errors import ParameterError
-from hom.params import PAPER_POINTS, AlphaModel, ModelParams, free_speed, from_bath, walking_threshold
+from hom.paper import PAPER_POINTS
+from hom.params import AlphaModel, ModelParams, free_speed, from_bath, walking_threshold
 
 
 @pytest.mark.parametrize("beta, v", [(3.0, 0.8350), (4.0, 1.1994), (10.0, 2.5097)])

@@ -3,7 +3,6 @@ import os
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -31,19 +30,16 @@ def _same_data(a: xr.Dataset, b: xr.Dataset):
     xr.testing.assert_identical(a, b)
 
 
-def _interrupt_on_call(monkeypatch, n: int):
-    """Make the n-th chunk computed raise KeyboardInterrupt, as a Ctrl-C would."""
-    real = sweep.run_chunk
-    calls = {"n": 0}
+def _stop_after(n_saved: int):
+    """A run_sweep hook that raises KeyboardInterrupt, as a Ctrl-C would, once n_saved chunks are stored."""
+    saved = []
 
-    def flaky(*args, **kwargs):
-        calls["n"] += 1
-        if calls["n"] == n:
+    def hook(chunk):
+        saved.append(chunk)
+        if len(saved) == n_saved:
             raise KeyboardInterrupt
-        return real(*args, **kwargs)
 
-    monkeypatch.setattr(sweep, "run_chunk", flaky)
-    return real
+    return hook
 
 
 @pytest.fixture(scope="module")
@@ -96,44 +92,41 @@ def test_same_result_for_any_thread_count_and_chunking(tiny_run, tmp_path):
         assert np.array_equal(a[name].values, b[name].values, equal_nan=True)
 
 
-def test_interrupt_then_resume_equals_uninterrupted(tiny_run, tmp_path, monkeypatch):
+def test_interrupt_then_resume_equals_uninterrupted(tiny_run, tmp_path):
     out = tmp_path / "resume.nc"
-    real = _interrupt_on_call(monkeypatch, 3)
     with pytest.raises(KeyboardInterrupt):
-        sweep.run_sweep(load_preset("tiny"), out, progress=False, threads=1)
+        sweep.run_sweep(load_preset("tiny"), out, progress=False, threads=1, on_chunk_saved=_stop_after(2))
     parts = Path(str(out) + ".parts")
     assert len(list(parts.glob("*.npz"))) == 2 and not out.exists()
-    monkeypatch.setattr(sweep, "run_chunk", real)
     with pytest.raises(sweep.ConfigError, match="--resume"):
         sweep.run_sweep(load_preset("tiny"), out, progress=False)
     computed = []
-
-    def counting(cfg_json, chunk, threads=None):
-        computed.append(chunk)
-        return real(cfg_json, chunk, threads)
-
-    monkeypatch.setattr(sweep, "run_chunk", counting)
-    sweep.run_sweep(load_preset("tiny"), out, resume=True, progress=False)
+    sweep.run_sweep(load_preset("tiny"), out, resume=True, progress=False, on_chunk_saved=computed.append)
     assert len(computed) == 2  # only the missing chunks
     assert not parts.exists()
     _same_data(open_sweep(tiny_run), open_sweep(out))
 
 
 def test_sigkill_then_resume(tmp_path):
+    """A process killed (SIGKILL, no clean-up) right after its third stored chunk keeps exactly
+    those three; --resume then gives the uninterrupted dataset."""
     cfg = tmp_path / "slow.toml"
     text = (ROOT / "data/presets/tiny.toml").read_text().replace("realisations = 2", "realisations = 12")
     cfg.write_text(text)
     out = tmp_path / "killed.nc"
-    proc = subprocess.Popen([sys.executable, "-m", "hom.sweep", str(cfg), "--out", str(out), "--quiet"],
-                            cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    script = (
+        "import os, signal\n"
+        "from hom.config import load\nfrom hom.runner import run_sweep\n"
+        "saved = []\n"
+        "def hook(chunk):\n"
+        "    saved.append(chunk)\n"
+        "    if len(saved) == 3:\n"
+        "        os.kill(os.getpid(), signal.SIGKILL)\n"
+        f"run_sweep(load({str(cfg)!r}), {str(out)!r}, progress=False, threads=1, on_chunk_saved=hook)\n")
+    proc = subprocess.run([sys.executable, "-c", script], cwd=ROOT, capture_output=True, timeout=300)
+    assert proc.returncode == -signal.SIGKILL, proc.stderr
     parts = Path(str(out) + ".parts")
-    deadline = time.time() + 120
-    while time.time() < deadline and len(list(parts.glob("*.npz"))) < 3:
-        time.sleep(0.05)
-    proc.send_signal(signal.SIGKILL)
-    proc.wait()
-    n_saved = len(list(parts.glob("*.npz")))
-    assert 3 <= n_saved < 24 and not out.exists()
+    assert len(list(parts.glob("*.npz"))) == 3 and not out.exists()
     res = _cli(str(cfg), "--out", str(out), "--resume", "--quiet")
     assert res.returncode == 0, res.stderr
     clean = tmp_path / "clean.nc"
@@ -165,6 +158,16 @@ BAD_TOML = {
     "not_toml": ("this is = = not toml", "is not valid TOML"),
     "no_points": ("seed = 3\n", "at least one [[points]]"),
     "negative_dt": ('[[points]]\nd_hat = 0.13\ngamma_ratio = 0.88\n[run]\ndt = -0.1\n', "run.dt = -0.1 is out of range"),
+    "window_too_coarse": ('[[points]]\nd_hat = 0.13\ngamma_ratio = 0.88\n[run]\ndt = 0.5\nt_end = 20.0\n'
+                          '[classify]\nwindow = 2.0\n', "classify.window = 2 sampled every classify.sample_every = 0.25 "
+                          "at run.dt = 0.5 gives 5 samples; allowed >= 8"),
+    "repeated_tau": ('[[points]]\nd_hat = 0.13\ngamma_ratio = 0.88\n[tau]\nvalues = [0.5, 1.0, 0.5]\n',
+                     "tau: 0.5 lambda_F is given twice; allowed: distinct values"),
+    "repeated_angle": ('[[points]]\nd_hat = 0.13\ngamma_ratio = 0.88\n[launch]\nangle_deg = [60, 90, 60.0]\n',
+                       "launch.angle_deg: 60 degree is given twice"),
+    "trajectory_every": ('[[points]]\nd_hat = 0.13\ngamma_ratio = 0.88\n[output]\nsave_trajectories = true\n'
+                         'trajectory_every = 0.1\n', "output.trajectory_every = 0.1 is not allowed; allowed: a positive "
+                         "multiple of run.dt = 0.0625"),
 }
 
 
@@ -221,9 +224,9 @@ def test_open_sweep_rejects_foreign_and_corrupt_files(tmp_path, tiny_run):
 
 def test_diverging_chunk_is_marked_not_fatal(tmp_path, monkeypatch):
     # one realisation launched absurdly fast diverges; the other finishes normally
-    from hom import launch
+    from hom import plan
 
-    real = launch.hom_launch
+    real = plan.hom_launch
 
     def fast_first(*a, **k):
         pos, vel = real(*a, **k)
@@ -232,7 +235,7 @@ def test_diverging_chunk_is_marked_not_fatal(tmp_path, monkeypatch):
             vel[0] *= 500.0
         return pos, vel
 
-    monkeypatch.setattr(launch, "hom_launch", fast_first)
+    monkeypatch.setattr(plan, "hom_launch", fast_first)
     out = tmp_path / "div.nc"
     sweep.run_sweep(load_preset("tiny"), out, progress=False)
     ds = open_sweep(out)
@@ -323,16 +326,14 @@ def test_every_units_attribute_parses_as_udunits(tiny_run):
         udunits.parse_units("1/k_F")  # the check can fail: the old model-unit strings do not parse
 
 
-def test_truncated_part_is_recomputed_on_resume(tiny_run, tmp_path, monkeypatch, capsys):
+def test_truncated_part_is_recomputed_on_resume(tiny_run, tmp_path, capsys):
     out = tmp_path / "heal.nc"
-    real = _interrupt_on_call(monkeypatch, 4)
     with pytest.raises(KeyboardInterrupt):
-        sweep.run_sweep(load_preset("tiny"), out, progress=False, threads=1)
+        sweep.run_sweep(load_preset("tiny"), out, progress=False, threads=1, on_chunk_saved=_stop_after(3))
     parts = sorted(Path(str(out) + ".parts").glob("*.npz"))
     assert len(parts) == 3
     data = parts[1].read_bytes()
     parts[1].write_bytes(data[: len(data) // 2])  # a part cut short, as by a full disk
-    monkeypatch.setattr(sweep, "run_chunk", real)
     sweep.run_sweep(load_preset("tiny"), out, resume=True, progress=False)
     err = capsys.readouterr().err
     assert f"part {parts[1].name} is damaged; recomputing it" in err
@@ -341,7 +342,9 @@ def test_truncated_part_is_recomputed_on_resume(tiny_run, tmp_path, monkeypatch,
 
 def test_second_writer_is_refused_and_a_stale_lock_taken_over(tmp_path):
     out = tmp_path / "locked.nc"
-    lock = sweep.OutputLock(out)
+    from hom.store import OutputLock
+
+    lock = OutputLock(out)
     lock.acquire()
     try:
         res = _cli("--preset", "tiny", "--out", str(out), "--resume", "--quiet")
@@ -377,16 +380,14 @@ def test_analysis_cli_prints_the_table_and_rejects_a_foreign_file(tiny_run, tmp_
     assert res.returncode == 2 and "Traceback" not in res.stderr and res.stderr.count("\n") == 1
 
 
-def test_angle_axis_and_phase(tmp_path, monkeypatch):
+def test_angle_axis_and_phase(tmp_path):
     from hom.analysis import dip_table, summary_text
 
     cfg = load_preset("tiny").with_overrides(launch={"angle_deg": [60, 90], "phase": "out"})
     assert cfg.angles == [60.0, 90.0]
     out = tmp_path / "angles.nc"
-    real = _interrupt_on_call(monkeypatch, 5)
     with pytest.raises(KeyboardInterrupt):
-        sweep.run_sweep(cfg, out, progress=False, threads=1)
-    monkeypatch.setattr(sweep, "run_chunk", real)
+        sweep.run_sweep(cfg, out, progress=False, threads=1, on_chunk_saved=_stop_after(4))
     sweep.run_sweep(cfg, out, resume=True, progress=False)
     ds = open_sweep(out)
     assert ds.outcome.dims == ("point", "angle", "tau", "realisation")
@@ -403,7 +404,7 @@ def test_angle_axis_and_phase(tmp_path, monkeypatch):
     np.testing.assert_allclose(prob.probability.sum("outcome_class"), 1.0)
     rows = dip_table(ds)
     assert {r["angle"] for r in rows} == {60.0, 90.0}
-    from hom.analysis import resimulate
+    from hom.rerun import resimulate
     from hom.errors import ParameterError
 
     with pytest.raises(ParameterError, match="angle axis"):  # an angle axis needs the angle's index
@@ -421,3 +422,53 @@ def test_angle_axis_on_a_local_cluster(tmp_path):
     a = sweep.run_sweep(cfg, tmp_path / "emb.nc", progress=False)
     b = sweep.run_sweep(cfg, tmp_path / "dask.nc", progress=False, workers=2)
     _same_data(open_sweep(a), open_sweep(b))
+
+
+@pytest.mark.parametrize("what", ["full_disk", "vanished_folder"])
+def test_storage_failure_is_one_line_and_keeps_finished_parts(tmp_path, monkeypatch, capsys, what):
+    """A disk that fills up, or an output folder removed, mid-sweep: one line naming the path and
+    what to do, exit status 2, the parts finished before it kept; --resume then completes it."""
+    import errno
+
+    from hom import store
+
+    out = tmp_path / "full.nc"
+    real = np.savez
+    calls = []
+
+    def failing(fh, **arrays):
+        calls.append(1)
+        if len(calls) == 3:
+            if what == "vanished_folder":
+                import shutil
+
+                shutil.rmtree(str(out) + ".parts")
+            raise OSError(errno.ENOSPC if what == "full_disk" else errno.ENOENT,
+                          "No space left on device" if what == "full_disk" else "No such file or directory")
+        return real(fh, **arrays)
+
+    monkeypatch.setattr(store.np, "savez", failing)
+    rc = sweep.main(["--preset", "tiny", "--out", str(out), "--quiet", "--threads", "1"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert rc == 2 and len(err) == 1 and "Traceback" not in err[0]
+    assert str(out) + ".parts" in err[0] and "--resume" in err[0], err
+    parts = Path(str(out) + ".parts")
+    if what == "full_disk":
+        assert len(list(parts.glob("*.npz"))) == 2
+        monkeypatch.setattr(store.np, "savez", real)
+        assert sweep.main(["--preset", "tiny", "--out", str(out), "--quiet", "--resume"]) == 0
+        assert open_sweep(out).outcome.shape == (1, 2, 2)
+
+
+def test_batched_launches_equal_chunk_by_chunk(tiny_run, tmp_path):
+    """Chunks of one point batched into one launch (as on a GPU) give the same dataset."""
+    from hom.runner import launch_groups
+    from hom.plan import plan_chunks
+
+    cfg = load_preset("tiny").with_overrides(run={"launch_trajectories": 1000})
+    groups = launch_groups(cfg, plan_chunks(cfg))
+    assert len(groups) == 1 and len(groups[0]) == 4
+    batched = open_sweep(sweep.run_sweep(cfg, tmp_path / "batched.nc", progress=False))
+    single = open_sweep(tiny_run)
+    for name in single.data_vars:
+        np.testing.assert_array_equal(batched[name].values, single[name].values)

@@ -15,7 +15,8 @@ import argparse
 import pathlib
 
 from hom import calibration
-from hom.params import PAPER_POINTS, from_bath
+from hom.paper import PAPER_POINTS
+from hom.params import from_bath
 
 ALPHA_MODEL = "growth_rate"
 COARSE = {"realisations": 10, "seed": 2, "name": "calibration", "chunk": 10}

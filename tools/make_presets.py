@@ -16,7 +16,8 @@ import numpy as np
 
 from hom import calibration
 from hom.analysis import open_sweep
-from hom.params import PAPER_POINTS, from_bath
+from hom.paper import PAPER_POINTS
+from hom.params import from_bath
 
 PRESETS = pathlib.Path(__file__).resolve().parents[1] / "data" / "presets"
 TAU = ["[tau]", "start = 0.0", "stop = 2.864788975654116   # 18 / 2 pi lambda_F", "count = 19", ""]

@@ -1,0 +1,108 @@
+"""Integration settings and their defaults, Warp-free (the config schema reads them from here).
+
+Units: time in T_F * M_e (docs/model.md section 5.2).
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+from scipy import special
+
+from hom.errors import ParameterError
+from hom.params import ModelParams
+from hom.quadrature import HistoryPlan, auto_tiers, history_plan
+
+#: Converged for class probabilities (README, data/convergence): halving it changes none.
+DEFAULT_DT = 1.0 / 16.0
+#: History quadrature: "auto" (tiers from the tolerance) or "brute" (every step).
+DEFAULT_TIERS = "auto"
+#: Target relative error of the tiered history sum against the brute-force sum. Set by what the
+#: class probabilities need (README, Numerics: 1e-4 moves 2-3 of 760 paired outcomes at C and
+#: F, at most 1.0 sigma, like any rounding change does; 2e-7 was the force-level choice).
+DEFAULT_TOL = 1e-4
+#: Bessel functions in the history sum: "table" (cubic Hermite, spacing 1/32) or "exact".
+DEFAULT_BESSEL = "table"
+BESSEL_TABLE_SPACING = 1.0 / 32.0
+BESSEL_TABLE_RANGE = 512.0  # [1/k_F]; beyond it the exact functions are used
+#: History window [T_F M_e]; exp(-20) ~ 2e-9 of the force is cut (docs/model.md section 5).
+DEFAULT_HISTORY = 20.0
+#: A trajectory faster than this many free speeds (or NaN) is marked diverged and frozen.
+SPEED_LIMIT_FACTOR = 20.0
+#: Allowed ranges (the config schema and Numerics check the same).
+DT_RANGE = (0.0, 0.5)
+HISTORY_RANGE = (1.0, 100.0)
+TOL_RANGE = (1e-14, 1e-2)
+TIERS = ("auto", "brute")
+BESSEL = ("table", "exact")
+
+
+@dataclass(frozen=True)
+class Numerics:
+    """Integration settings.
+
+    dt: time step [T_F M_e]. history: memory window W [T_F M_e].
+    tiers: "auto" (coarser grids for older lags, chosen by ``tol``), "brute" (every step), or an
+    explicit tuple of (start z [T_F M_e], stride [steps]). tol: target relative force error of
+    "auto" against "brute". bessel: "table" (interpolated, error ~1e-9) or "exact" (~1e-13).
+    The brute-force reference is ``Numerics(tiers="brute", bessel="exact")``.
+    """
+
+    dt: float = DEFAULT_DT
+    history: float = DEFAULT_HISTORY
+    tiers: str | tuple = DEFAULT_TIERS
+    tol: float = DEFAULT_TOL
+    bessel: str = DEFAULT_BESSEL
+
+    def __post_init__(self):
+        lo, hi = DT_RANGE
+        if not (math.isfinite(self.dt) and lo < self.dt <= hi):
+            raise ParameterError(f"dt = {self.dt!r} is out of range; allowed ({lo:g}, {hi:g}]")
+        lo, hi = HISTORY_RANGE
+        if not (math.isfinite(self.history) and lo <= self.history <= hi):
+            raise ParameterError(f"history = {self.history!r} is out of range; allowed [{lo:g}, {hi:g}]")
+        if not (isinstance(self.tiers, (tuple, list)) or self.tiers in TIERS):
+            raise ParameterError(f"tiers = {self.tiers!r} is not allowed; allowed: {', '.join(TIERS)}, or (z, stride) pairs")
+        if self.bessel not in BESSEL:
+            raise ParameterError(f"bessel = {self.bessel!r} is not allowed; allowed: {', '.join(BESSEL)}")
+        lo, hi = TOL_RANGE
+        if not (math.isfinite(self.tol) and lo <= self.tol <= hi):
+            raise ParameterError(f"tol = {self.tol!r} is out of range; allowed [{lo:g}, {hi:g}]")
+
+    def plan(self, params: ModelParams) -> HistoryPlan:
+        tiers = self.tiers
+        if tiers == "auto":
+            tiers = auto_tiers(dt=self.dt, window=self.history, speed=max(params.speed, 0.5), tol=self.tol)
+        try:
+            return history_plan(dt=self.dt, window=self.history, memory=params.memory, tiers=tiers)
+        except ValueError as exc:
+            raise ParameterError(f"tiers: {exc}") from None
+
+    def as_dict(self) -> dict:
+        d = asdict(self)
+        d["tiers"] = self.tiers if isinstance(self.tiers, str) else [list(t) for t in self.tiers]
+        return d
+
+
+@functools.lru_cache(maxsize=4)
+def bessel_table(spacing: float = BESSEL_TABLE_SPACING, x_max: float = BESSEL_TABLE_RANGE) -> np.ndarray:
+    """Nodes x_k = k * spacing of (J0, J0', J1/x, (J1/x)') [n, 4] for cubic Hermite lookup."""
+    x = np.arange(int(round(x_max / spacing)) + 1) * spacing
+    safe = np.where(x > 0, x, 1.0)
+    j0, j1, j2 = special.j0(x), special.j1(x), special.jv(2, x)
+    j1x = np.where(x > 0, j1 / safe, 0.5)
+    dj1x = np.where(x > 0, -j2 / safe, 0.0)  # d/dx (J1/x) = -J2/x
+    return np.stack([j0, -j1, j1x, dj1x], axis=1)
+
+
+def record_schedule(t_end: float, dt: float, record_every: float):
+    """(total steps, record steps): every ``record_every`` from t = 0, and the last step."""
+    n_total = int(round(t_end / dt))
+    if not math.isclose(n_total * dt, t_end, rel_tol=0, abs_tol=1e-9 * max(1.0, t_end)):
+        raise ParameterError(f"t_end = {t_end} must be a multiple of dt = {dt}")
+    every = max(1, int(round(record_every / dt)))
+    marks = sorted(set(range(0, n_total + 1, every)) | {n_total})
+    return n_total, marks

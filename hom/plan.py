@@ -1,0 +1,141 @@
+"""From a resolved config to work: chunks (one point, one tau, one angle, a block of
+realisations), their launches, the record steps and each point's parameters and numerics.
+
+A chunk's launches are seeded by global indices only, so any split, worker count or scheduler
+gives the same numbers.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from hom.cf import LAMBDA_F
+from hom.config import SweepConfig
+from hom.early_stop import covers
+from hom.errors import ParameterError
+from hom.launch import disk_jitter, hom_launch
+from hom.numerics import Numerics
+from hom.params import ModelParams
+
+
+@dataclass(frozen=True)
+class Chunk:
+    """One point, one tau (and one angle of an angle axis; -1 without one), realisations
+    start..stop-1."""
+
+    point: int
+    tau: int
+    start: int
+    stop: int
+    angle: int = -1
+
+    @property
+    def key(self) -> str:
+        angle = f"-a{self.angle:03d}" if self.angle >= 0 else ""
+        return f"p{self.point:03d}{angle}-t{self.tau:04d}-r{self.start:07d}-{self.stop:07d}"
+
+    @property
+    def size(self) -> int:
+        return self.stop - self.start
+
+
+def plan_chunks(cfg: SweepConfig) -> list[Chunk]:
+    n_real = cfg.section("run")["realisations"]
+    size = cfg.section("output")["chunk_size"]
+    angles = range(len(cfg.angles)) if cfg.angles else [-1]
+    return [Chunk(p, t, a, min(a + size, n_real), angle=g)
+            for p in range(len(cfg.points)) for g in angles for t in range(len(cfg.taus))
+            for a in range(0, n_real, size)]
+
+
+def chunk_angle(cfg: SweepConfig, chunk: Chunk) -> float:
+    """The crossing angle [degree] of a chunk; on an angle axis the chunk must name its index."""
+    if cfg.angles is None:
+        return cfg.section("launch")["angle_deg"]
+    if not 0 <= chunk.angle < len(cfg.angles):
+        raise ParameterError(f"angle index {chunk.angle} is out of range for this sweep's angle axis; "
+                             f"allowed [0, {len(cfg.angles) - 1}] ({', '.join(f'{a:g}' for a in cfg.angles)} degrees)")
+    return cfg.angles[chunk.angle]
+
+
+def splitter_halfwidth(cfg: SweepConfig) -> float:
+    """Half width [1/k_F] of the beam splitter's strip, 0 when it is off (docs/model.md 5.4)."""
+    splitter = cfg.section("splitter")
+    return splitter["halfwidth"] * LAMBDA_F if splitter["enabled"] else 0.0
+
+
+def phase_signs(cfg: SweepConfig) -> np.ndarray:
+    """Bounce sign of each droplet (docs/model.md section 5.5)."""
+    return np.array([1.0, 1.0 if cfg.section("launch")["phase"] == "in" else -1.0])
+
+
+def point_params(cfg: SweepConfig, point: int) -> ModelParams:
+    """The model parameters of a resolved config's point."""
+    pt = cfg.points[point]
+    return ModelParams(kappa=pt["kappa"], beta=pt["beta"], alpha_hat=pt["alpha_hat"], memory=pt["memory"])
+
+
+def run_numerics(cfg: SweepConfig) -> Numerics:
+    """The integration settings of a resolved config's [run] section."""
+    run = cfg.section("run")
+    return Numerics(dt=run["dt"], history=run["history"], tiers=run["tiers"], tol=run["tol"], bessel=run["bessel"])
+
+
+def early_stop_notes(cfg: SweepConfig) -> list[str]:
+    """One line naming the points where the early stop's bound does not hold (it is off there)."""
+    if not cfg.section("run")["early_stop"]:
+        return []
+    off = [f"{p['name']} ({why})" for k, p in enumerate(cfg.points) if (why := covers(point_params(cfg, k)))]
+    return [f"early stop off at {len(off)} point(s), where its bound does not hold: " + "; ".join(off)] if off else []
+
+
+def _rng(seed: int, index: int, stream: int) -> np.random.Generator:
+    return np.random.default_rng([int(seed), int(index), int(stream)])
+
+
+def chunk_launch(cfg: SweepConfig, chunk: Chunk):
+    """Positions [1/k_F], velocities [1/(k_F T_F M_e)], both [n, 2, 2], and beam-splitter flips
+    [n, 2] (0/1) for a chunk's n realisations."""
+    point = cfg.points[chunk.point]
+    launch = cfg.section("launch")
+    seed = cfg.data["seed"]
+    index = np.arange(chunk.start, chunk.stop)
+    speed = point["speed"]
+    if cfg.data["experiment"] == "parallel":
+        half = 0.5 * launch["separation"] * LAMBDA_F
+        pos = np.broadcast_to(np.array([[-half, 0.0], [half, 0.0]]), (index.size, 2, 2)).copy()
+        vel = np.broadcast_to(np.array([[0.0, speed], [0.0, speed]]), (index.size, 2, 2)).copy()
+        if launch["jitter"]:
+            pos += disk_jitter(seed, index, 2, LAMBDA_F * point["d_hat"])
+    else:
+        tau = cfg.taus[chunk.tau] * LAMBDA_F
+        pos, vel = hom_launch(tau, speed, d_hat=point["d_hat"], seed=seed, realisations=index,
+                              r1=launch["r1"], angle_deg=chunk_angle(cfg, chunk), jitter=launch["jitter"],
+                              aim=launch["aim"])
+    flips = np.zeros((index.size, 2), dtype=np.int32)
+    if cfg.section("splitter")["enabled"]:
+        for k, g in enumerate(index):
+            flips[k] = _rng(seed, g, 1).random(2) < 0.5
+    return pos, vel, flips
+
+
+def record_marks(cfg: SweepConfig):
+    """(all record steps, the classifier window's steps, the saved trajectory's steps): absolute
+    step indices from t = 0 (the trajectory's only if output.save_trajectories)."""
+    run, cls, out = cfg.section("run"), cfg.section("classify"), cfg.section("output")
+    dt = run["dt"]
+    n_total = int(round(run["t_end"] / dt))
+    every = max(1, int(round(cls["sample_every"] / dt)))
+    first = n_total - every * int(math.floor(cls["window"] / (every * dt) + 1e-9))
+    window = list(range(first, n_total + 1, every))
+    traj = []
+    if out["save_trajectories"]:
+        t_every = max(1, int(round(out["trajectory_every"] / dt)))
+        traj = list(range(0, n_total + 1, t_every))
+        if traj[-1] != n_total:
+            traj.append(n_total)
+    marks = sorted(set(window) | set(traj))
+    return marks, window, traj
