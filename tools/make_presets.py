@@ -60,8 +60,9 @@ def main(coarse_path, final_path):
     body = []
     for letter in sorted(drags):
         p = choice["points"][letter]
-        body += [f"# {letter}: C = {drags[letter]} (score {p['score']:.3f} +- {p['error']:.3f}; over the other C by "
-                 f"{p['drag_margin_sigma']:.1f} sigma)"]
+        other = (f"over the other C by {p['drag_margin_sigma']:.1f} sigma" if "other_score" in p
+                 else "the other C has beta < 3")
+        body += [f"# {letter}: C = {drags[letter]} (score {p['score']:.3f} +- {p['error']:.3f}; {other})"]
         body += point_block(letter, letter, drags[letter], a_A)
     write("paper", ["# The paper's dip figure: points A-F, tau from 0 to 18/2pi lambda_F in 19 steps, 90 realisations,",
                     "# t = 250 (docs/model.md sections 5 and 7).", why,

@@ -10,9 +10,10 @@ import sys
 import numpy as np
 
 import hom.analysis as analysis
+import hom.calibration as calibration_rules
+from hom.paper import FEATURES, PAPER_CLASSES, PAPER_DIPS
 
 DATA = pathlib.Path(__file__).resolve().parents[1] / "data"
-RUNS = pathlib.Path(__file__).resolve().parents[1] / "runs"
 
 
 def _classes(cs):
@@ -20,26 +21,31 @@ def _classes(cs):
 
 
 def calibration():
-    coarse = analysis.calibration_table(analysis.open_sweep(DATA / "calibration.nc"))
-    fine = analysis.calibration_table(analysis.open_sweep(DATA / "calibration_fine.nc"))
-    for title, rows in (("Coarse pass (10 realisations)", coarse), ("Fine pass (30 realisations)", fine)):
-        choice = analysis.choose_constants(rows)
-        print(f"\n{title}: chosen a_A = {choice['a_A']:g}. Sum over the six points of each point's best score over C:\n")
-        print("| a_A | total (max 12) | class score (max 6) | family score (max 6) |")
-        print("|---|---|---|---|")
-        for a, t in choice["totals"].items():
-            mark = " **chosen**" if abs(float(a) - choice["a_A"]) < 1e-9 else ""
-            print(f"| {float(a):.3f}{mark} | {t[0]:.2f} | {t[1]:.2f} | {t[2]:.2f} |")
-        print("\nPer point: the chosen a_A, and the a_A that point alone would pick:\n")
-        print("| point | chosen C | total | classes seen | dips (λ_F) | paper | point's own best a_A (C, total) |")
-        print("|---|---|---|---|---|---|---|")
-        for letter, p in choice["points"].items():
-            paper = _classes(sorted(analysis.PAPER_CLASSES[letter]))
-            dips = ", ".join(f"{t:.2f}" for t in p["dip_taus"]) or "—"
-            pd = analysis.PAPER_DIPS[letter]
-            pdips = ", ".join("?" if t is None else f"{t:g}" for t in pd)
-            print(f"| {letter} | {p['drag']} | {p['total']:.2f} | {_classes(p['classes_seen'])} | {dips} | {paper}; dips {pdips} | "
-                  f"{p['own_best_a_A']:.3g} ({p['own_best_drag']}, {p['own_best_total']:.2f}) |")
+    coarse_rows = calibration_rules.score_table(analysis.open_sweep(DATA / "calibration.nc"))
+    coarse_choice, finalists = calibration_rules.finalists(coarse_rows)
+    final_rows = calibration_rules.score_table(analysis.open_sweep(DATA / "calibration_final.nc"))
+    choice = calibration_rules.choose(final_rows, coarse_choice)
+    for title, rows in (("Coarse pass (10 realisations)", coarse_rows), ("Finalists (90 realisations)", final_rows)):
+        table = calibration_rules.totals(rows)
+        print(f"\n{title}: total score (sum over the six points of each point's best score over C, max 6) "
+              "+- its standard error, and each point's score (its C):\n")
+        print("| a_A | total | " + " | ".join("ABCDEF") + " |")
+        print("|---|---|" + "---|" * 6)
+        for a, t in table.items():
+            mark = " **chosen**" if abs(a - choice["a_A"]) < 1e-9 and rows is final_rows else ""
+            cells = " | ".join(f"{t['picks'][k]['score']:.2f} ({t['picks'][k]['drag']:g})" for k in "ABCDEF")
+            print(f"| {a:g}{mark} | {t['total']:.2f} ± {t['error']:.2f} | {cells} |")
+    print(f"\nCoarse choice a_A = {coarse_choice:g}; finalists {finalists}. Chosen a_A = {choice['a_A']:g}, "
+          f"{choice.get('a_A_margin_sigma', float('nan')):.1f} sigma above a_A = {choice.get('runner_up_a_A')}.\n")
+    print("| point | C | β | score ± error | features (value in window) | other C: score | margin (σ) |")
+    print("|---|---|---|---|---|---|---|")
+    for letter, p in choice["points"].items():
+        feats = "; ".join(f"{'+'.join(c.replace('_', ' ') for c in cls)} {w[0]:.2f}–{w[1]:.2f}: {v:.2f}"
+                          for (cls, _), w, v in zip(FEATURES[letter], p["windows"], p["features"]))
+        other = f"{p['other_score']:.2f} (C = {p['other_drag']:g})" if "other_score" in p else "β < 3"
+        print(f"| {letter} | {p['drag']:g} | {p['beta']:.2f} | {p['score']:.2f} ± {p['error']:.2f} | {feats} | "
+              f"{other} | {p['drag_margin_sigma']:.1f} |")
+    print("\nWithin 2σ: " + ("; ".join(calibration_rules.undecided(choice)) or "none"))
 
 
 def against():
@@ -50,25 +56,21 @@ def against():
     for row in analysis.dip_table(ds):
         k = [str(n) for n in ds.point_name.values].index(row["point"])
         letter = row["point"]
-        pd = ", ".join("?" if t is None else f"{t:g}" for t in analysis.PAPER_DIPS[letter])
+        pd = ", ".join("?" if t is None else f"{t:g}" for t in PAPER_DIPS[letter])
         width = "open" if row.get("open") else f"{row['width']:.2f}"
         print(f"| {letter} | {float(ds.drag[k]):g} | {float(ds.beta[k]):.2f} | {_classes(seen[letter]['classes'])} | "
               f"{row['tau']:.2f} | {row['depth']:.2f} | {row['visibility']:.2f} | {width} | "
               f"{', '.join(c.replace('_', ' ') for c in row['classes']) or '—'} | "
-              f"{_classes(sorted(analysis.PAPER_CLASSES[letter]))}; dips {pd} |")
+              f"{_classes(sorted(PAPER_CLASSES[letter]))}; dips {pd} |")
 
 
 def held_out():
-    before = analysis.held_out_table(analysis.open_sweep(RUNS / "paper_before.nc"))
-    after = analysis.held_out_table(analysis.open_sweep(DATA / "paper.nc"))
-    print("| case (paper's trajectory figure) | grid τ | before: a_A = √2, earlier classifier | after: a_A = 1.7, this classifier |")
-    print("|---|---|---|---|")
-    for b, a in zip(before, after):
-        def cell(r):
-            top = "" if r["most_frequent"] == r["paper_class"] else f"; most: {r['most_frequent'].replace('_', ' ')}"
-            return f"{'yes' if r['appears'] else 'no'}, {r['count']}/{r['n']}{top}"
-        print(f"| {a['point']} τ = {a['paper_tau']:.2f} {a['paper_class'].replace('_', ' ')} | {a['grid_tau']:.2f} | "
-              f"{cell(b)} | {cell(a)} |")
+    rows = calibration_rules.held_out_table(analysis.open_sweep(DATA / "paper.nc"))
+    print("| case (paper's trajectory figure) | grid τ | appears | runs of that class | most frequent class there |")
+    print("|---|---|---|---|---|")
+    for r in rows:
+        print(f"| {r['point']} τ = {r['paper_tau']:.2f} {r['paper_class'].replace('_', ' ')} | {r['grid_tau']:.2f} | "
+              f"{'yes' if r['appears'] else 'no'} | {r['count']}/{r['n']} | {r['most_frequent'].replace('_', ' ')} |")
 
 
 def beyond():
