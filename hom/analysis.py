@@ -34,8 +34,16 @@ def wilson_interval(k, n, z: float = 1.0):
 
 
 def probabilities(ds: xr.Dataset, *, z: float = 1.0) -> xr.Dataset:
-    """P(class | point, tau) over realisations, with binomial (sqrt(p(1-p)/n)) errors and
-    Wilson intervals at z sigma. Dims (point, tau, outcome_class)."""
+    """P(class | point[, angle], tau) over realisations.
+
+    Args:
+        ds: a sweep dataset (:func:`open_sweep`).
+        z: width of the Wilson interval in standard deviations.
+    Returns:
+        Dataset with dims (point[, angle], tau, outcome_class): ``count`` and ``n`` (classified
+        realisations), ``probability``, its binomial ``error`` sqrt(p (1 - p) / n), and
+        ``wilson_low`` / ``wilson_high``; all dimensionless.
+    """
     codes = ds["outcome"]
     n = (codes >= 0).sum("realisation")
     counts = xr.concat([(codes == o.value).sum("realisation") for o in Outcome], dim="outcome_class")
@@ -74,7 +82,16 @@ def _crossing(t0, p0, t1, p1, level):
 
 
 def find_dips(tau, p_unc, *, error=None, min_depth: float = 0.1, n_sigma: float = 2.0, class_probs=None):
-    """Dips of an uncorrelated-probability curve P(tau) (1-D arrays).
+    """Dips of an uncorrelated-probability curve.
+
+    Args:
+        tau: path differences [lambda_F], shape [n].
+        p_unc: P(uncorrelated | tau), shape [n]; error: its standard errors [n] (optional).
+        min_depth, n_sigma: a dip is at least min_depth deep and n_sigma errors below P_max.
+        class_probs: {class: P(class | tau) [n]}, to name the classes that fill each dip.
+    Returns:
+        A list of dicts, one per dip: tau, p_min, p_max, depth, visibility, width, tau_left,
+        tau_right [lambda_F], open, classes.
 
     The reference level is P_max = max P. A dip is a maximal run of tau points with
     P <= P_max - threshold, threshold = max(min_depth, n_sigma * error at the maximum). For each:
@@ -271,6 +288,12 @@ def _point_header(ds: xr.Dataset, k: int) -> str:
                              ("speed", "V", ".3f")):
         if name in ds.coords and np.isfinite(float(ds[name].values[k])):
             bits.append(f"{label} {float(ds[name].values[k]):{fmt}}")
+    if "diameter_ratio" in ds.coords and abs(float(ds.diameter_ratio.values[k]) - 1.0) > 1e-12:
+        d = ds.droplet_d_hat.values[k]
+        v = ds.droplet_speed.values[k]
+        bits = [b for b in bits if not b.startswith(("d_hat", "kappa", "beta", "V "))]
+        bits.insert(0, f"unequal droplets d2/d1 {float(ds.diameter_ratio.values[k]):.3g} (d_hat {d[0]:.3g}, {d[1]:.3g}; "
+                       f"V {v[0]:.3f}, {v[1]:.3f})")
     n = ds.sizes["realisation"]
     return f"point {ds.point_name.values[k]}  ({', '.join(bits)}; {n} realisations per tau)"
 

@@ -111,23 +111,38 @@ def _turn_rate(vel: np.ndarray) -> np.ndarray:
     return np.abs((angle - angle.mean(axis=1, keepdims=True)) @ k / np.dot(k, k))
 
 
-def _lead(rel: np.ndarray, com: np.ndarray) -> np.ndarray:
+def _lead(rel: np.ndarray, com: np.ndarray, *, about_mean: bool = False) -> np.ndarray:
     """RMS component of the pair axis rel [n, time, 2] along the net COM displacement: how far
     one droplet leads the other along the line of travel (its sign flips with the labels, its
-    RMS does not)."""
+    RMS does not). ``about_mean``: the RMS about its mean (unequal droplets: a steady lead is
+    the mode itself, only its oscillation breaks the symmetry)."""
     track = com[:, -1] - com[:, 0]
     track = track / np.maximum(np.linalg.norm(track, axis=-1, keepdims=True), 1e-300)
     along = np.einsum("nti,ni->nt", rel, track)
+    if about_mean:
+        along = along - along.mean(axis=1, keepdims=True)
     return np.sqrt(np.mean(along * along, axis=1))
 
 
-def window_features(pos: np.ndarray, vel: np.ndarray, sample_dt: float) -> dict[str, np.ndarray]:
+def _centre(pos: np.ndarray, vel: np.ndarray, unequal: bool):
+    """The pair's centre and its velocity [n, time, 2]. Equal droplets: the midpoint. Unequal
+    droplets: the point both circle with one angular velocity in an orbit, at distances in the
+    ratio of their speeds, c = (s2 r1 + s1 r2) / (s1 + s2) with s_i droplet i's mean speed over
+    the window (docs/model.md section 6); for a pair translating together any weights agree."""
+    if not unequal:
+        return 0.5 * (pos[:, 0] + pos[:, 1]), 0.5 * (vel[:, 0] + vel[:, 1])
+    s = np.linalg.norm(vel, axis=-1).mean(axis=2)  # [n, droplet]
+    w1 = (s[:, 1] / np.maximum(s.sum(axis=1), 1e-300))[:, None, None]
+    return w1 * pos[:, 0] + (1.0 - w1) * pos[:, 1], w1 * vel[:, 0] + (1.0 - w1) * vel[:, 1]
+
+
+def window_features(pos: np.ndarray, vel: np.ndarray, sample_dt: float, *, unequal: bool = False) -> dict[str, np.ndarray]:
     """The features the rules read, per trajectory, for one window; pos, vel [n, 2, time, 2]
-    sampled every sample_dt [T_F M_e]. Lengths in 1/k_F; ``turn_rate`` in rad / (T_F M_e)."""
+    sampled every sample_dt [T_F M_e]. Lengths in 1/k_F; ``turn_rate`` in rad / (T_F M_e).
+    ``unequal``: droplets of different sizes (the centre and the lead of :func:`_centre`, :func:`_lead`)."""
     rel = pos[:, 1] - pos[:, 0]
     d = np.linalg.norm(rel, axis=-1)
-    com = 0.5 * (pos[:, 0] + pos[:, 1])
-    com_vel = 0.5 * (vel[:, 0] + vel[:, 1])
+    com, com_vel = _centre(pos, vel, unequal)
     heading = com_vel / np.maximum(np.linalg.norm(com_vel, axis=-1, keepdims=True), 1e-300)
     axis = rel / np.maximum(d[..., None], 1e-300)
     drop_speed = 0.5 * (np.linalg.norm(vel[:, 0], axis=-1) + np.linalg.norm(vel[:, 1], axis=-1)).mean(axis=1)
@@ -137,7 +152,7 @@ def window_features(pos: np.ndarray, vel: np.ndarray, sample_dt: float) -> dict[
         "com_speed_fraction": np.linalg.norm(com_vel, axis=-1).mean(axis=1) / np.maximum(drop_speed, 1e-300),
         "cos": np.abs(np.einsum("nti,nti->nt", heading, axis)).mean(axis=1),
         "com_line_deviation": _line_deviation(com),
-        "lead": _lead(rel, com),
+        "lead": _lead(rel, com, about_mean=unequal),
         "turn_rate": _turn_rate(com_vel) / sample_dt,
     }
 
@@ -164,23 +179,23 @@ def _codes(f: dict[str, np.ndarray]) -> np.ndarray:
     return codes
 
 
-def _window_and_halves(pos: np.ndarray, vel: np.ndarray, sample_dt: float) -> dict[str, dict]:
+def _window_and_halves(pos: np.ndarray, vel: np.ndarray, sample_dt: float, unequal: bool = False) -> dict[str, dict]:
     """:func:`window_features` of the whole window and of its two halves, and the settle
     test's drift: how far the separation's mid-range moves between the halves, as a fraction of
     the mean separation. The one place the settle test is computed."""
     half = pos.shape[2] // 2
-    parts = {"window": window_features(pos, vel, sample_dt),
-             "first_half": window_features(pos[:, :, :half], vel[:, :, :half], sample_dt),
-             "second_half": window_features(pos[:, :, half:], vel[:, :, half:], sample_dt)}
+    parts = {"window": window_features(pos, vel, sample_dt, unequal=unequal),
+             "first_half": window_features(pos[:, :, :half], vel[:, :, :half], sample_dt, unequal=unequal),
+             "second_half": window_features(pos[:, :, half:], vel[:, :, half:], sample_dt, unequal=unequal)}
     parts["drift"] = (np.abs(parts["second_half"]["d_midrange"] - parts["first_half"]["d_midrange"])
                       / np.maximum(parts["window"]["d_mean"], 1e-300))
     return parts
 
 
-def explain(pos, vel, *, sample_dt: float) -> list[dict]:
+def explain(pos, vel, *, sample_dt: float, unequal: bool = False) -> list[dict]:
     """Why each pair got its label: the features and labels of the whole window and of its two
     halves, and the drift of the separation's mid-range (the settle test). One dict per pair."""
-    parts = _window_and_halves(np.asarray(pos, dtype=float), np.asarray(vel, dtype=float), sample_dt)
+    parts = _window_and_halves(np.asarray(pos, dtype=float), np.asarray(vel, dtype=float), sample_dt, unequal)
     out = [{"drift": float(drift)} for drift in parts.pop("drift")]
     for name, f in parts.items():
         codes = _codes(f)
@@ -189,7 +204,7 @@ def explain(pos, vel, *, sample_dt: float) -> list[dict]:
     return out
 
 
-def classify(pos, vel, *, sample_dt: float, status=None) -> dict[str, np.ndarray]:
+def classify(pos, vel, *, sample_dt: float, status=None, unequal: bool = False) -> dict[str, np.ndarray]:
     """Classify pairs from late-time samples; see :func:`classify_batch` for the arrays.
 
     Trajectories are classified one at a time, so a result never depends on the batch it came
@@ -200,17 +215,18 @@ def classify(pos, vel, *, sample_dt: float, status=None) -> dict[str, np.ndarray
     if pos.ndim != 4 or pos.shape[1] != 2 or pos.shape[-1] != 2 or pos.shape[2] < 8:
         raise ValueError(f"classify needs [trajectory, 2, time>=8, 2] samples, got {pos.shape}")
     status = np.zeros(len(pos), dtype=int) if status is None else np.asarray(status)
-    rows = [classify_batch(pos[k:k + 1], vel[k:k + 1], sample_dt=sample_dt, status=status[k:k + 1])
+    rows = [classify_batch(pos[k:k + 1], vel[k:k + 1], sample_dt=sample_dt, status=status[k:k + 1], unequal=unequal)
             for k in range(len(pos))]
     return {key: np.concatenate([r[key] for r in rows]) for key in rows[0]} if rows else {}
 
 
-def classify_batch(pos, vel, *, sample_dt: float, status=None) -> dict[str, np.ndarray]:
+def classify_batch(pos, vel, *, sample_dt: float, status=None, unequal: bool = False) -> dict[str, np.ndarray]:
     """Classify pairs from late-time samples.
 
     pos, vel: [trajectory, droplet = 2, time, 2], samples every sample_dt [T_F M_e] covering the
     window.
     status: optional [trajectory] integration status; non-zero (diverged) gives unresolved.
+    unequal: the two droplets differ in size (the centre and lead of :func:`window_features`).
     Returns outcome (int8 codes of :class:`Outcome`), mean_separation, min_separation,
     max_separation [1/k_F] over the window, and settled (bool).
     """
@@ -220,7 +236,7 @@ def classify_batch(pos, vel, *, sample_dt: float, status=None) -> dict[str, np.n
         raise ValueError(f"classify needs [trajectory, 2, time>=8, 2] samples, got {pos.shape}")
     if not (np.isfinite(sample_dt) and sample_dt > 0):
         raise ValueError(f"sample_dt = {sample_dt!r} must be a positive time step")
-    parts = _window_and_halves(pos, vel, sample_dt)
+    parts = _window_and_halves(pos, vel, sample_dt, unequal)
     codes, first, second = (_codes(parts[name]) for name in ("window", "first_half", "second_half"))
     bound = np.isin(codes, [o.value for o in BOUND])
     settled = np.where(bound, (first == second) & (first == codes) & (parts["drift"] < SETTLE_DRIFT),

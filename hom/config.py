@@ -19,7 +19,7 @@ import numpy as np
 from hom import classify
 from hom.cf import LAMBDA_F
 from hom.errors import ConfigError, HomError
-from hom.params import ModelParams, from_bath
+from hom.params import DropletParams, ModelParams, droplets_from_bath, from_bath
 from hom.schema import _NUM, DIRECT_KEYS, POINT, SCHEMA, Key, schema_markdown  # noqa: F401
 
 
@@ -104,16 +104,51 @@ def _resolve_point(k: int, given: dict) -> dict:
         if ("d_hat" in out) == ("diameter_mm" in out):
             raise ConfigError(f"{where}: give exactly one of d_hat or diameter_mm")
         kw = {key: out.get(key, POINT[key].default) for key in ("gamma_ratio", "drag", "a_A", "alpha_model")}
-        size = {"d_hat": out["d_hat"]} if "d_hat" in out else {"diameter_mm": out["diameter_mm"]}
-        bp = from_bath(**size, **kw)
+        key = "d_hat" if "d_hat" in out else "diameter_mm"
+        sizes = _two_sizes(where, key, out[key])
+        points = [from_bath(**{key: size}, **kw) for size in sizes]
+        bp = points[0]
         params = bp.params
         resolved = {"name": out["name"], "source": "bath", "d_hat": bp.d_hat, "diameter_mm": bp.diameter_mm,
                     "gamma_ratio": bp.gamma_ratio, "drag": bp.drag, "a_A": bp.a_A,
                     "alpha_model": bp.alpha_model.value}
+        if len(points) == 2:
+            drops = droplets_from_bath(points)
+            drops.require_walking(where)
+            resolved.update(_droplet_entries(drops, [p.d_hat for p in points], [p.diameter_mm for p in points]))
     params.require_walking(where)
     resolved.update(params.as_dict())
     resolved["speed"] = params.speed
+    if "droplet_kappa" not in resolved:
+        resolved.update(_droplet_entries(params.per_droplet(2), [resolved["d_hat"]] * 2, [resolved["diameter_mm"]] * 2))
     return resolved
+
+
+def _two_sizes(where: str, key: str, value) -> list:
+    """[size] for equal droplets (a number, or a list of two equal numbers), else [d1, d2]."""
+    if not isinstance(value, list):
+        return [value]
+    if len(value) != 2:
+        raise ConfigError(f"{where}: {key} = {value} is not allowed; allowed: a number, or [droplet 1, droplet 2]")
+    return [value[0]] if value[0] == value[1] else list(value)
+
+
+def _droplet_entries(drops, d_hat: list, diameter_mm: list) -> dict:
+    """Per-droplet numbers of a resolved point (lists over droplet 1, 2; docs/model.md 1.1)."""
+    return {"droplet_d_hat": list(d_hat), "droplet_diameter_mm": list(diameter_mm),
+            "droplet_kappa": list(drops.kappa), "droplet_speed": list(drops.speeds),
+            "beta_matrix": [list(row) for row in drops.beta],
+            "diameter_ratio": d_hat[1] / d_hat[0]}
+
+
+def point_droplets(point: dict):
+    """The parameters of a resolved point: ModelParams for equal droplets, DropletParams else."""
+    params = ModelParams(kappa=point["kappa"], beta=point["beta"], alpha_hat=point["alpha_hat"], memory=point["memory"])
+    sizes = point.get("droplet_d_hat")
+    if not sizes or sizes[0] == sizes[1]:
+        return params
+    return DropletParams(kappa=tuple(point["droplet_kappa"]), beta=tuple(tuple(r) for r in point["beta_matrix"]),
+                         alpha_hat=point["alpha_hat"], memory=point["memory"])
 
 
 @dataclass(frozen=True)

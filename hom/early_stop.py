@@ -18,7 +18,7 @@ The bound, for droplet i with partner j at separation d and recession speed w = 
    at most 2 A / w.
 3. Turn. A sideways impulse I turns a walker's heading by I / (V M) at linear order, with M the
    sideways (zero-frequency) effective mass of the walker, kappa plus the wave's added mass
-   (:func:`hom.params.sideways_mass`; kappa + beta / (2 (1 + V^2)^{3/2}) at alpha_hat = 0). So
+   (:func:`hom.free_walker.sideways_mass`; kappa + beta / (2 (1 + V^2)^{3/2}) at alpha_hat = 0). So
    droplet i turns by at most b_i = 2 A_i / (w V_i M).
 4. Rebinding needs the separation to stop growing. Turning both headings by at most b_1, b_2
    changes the relative velocity by at most V_1 b_1 + V_2 b_2; the separation keeps growing
@@ -39,7 +39,7 @@ import math
 
 import numpy as np
 
-from hom.params import ModelParams, sideways_mass
+from hom.free_walker import sideways_mass
 
 #: Pairs are checked every STOP_CHECK_EVERY [T_F M_e] and only at least STOP_MIN_DISTANCE
 #: [1/k_F] apart (twice the classifier's unbound separation).
@@ -53,40 +53,48 @@ BESSEL_ENVELOPE = 0.83
 _LAG_NODES = 401
 
 
-def covers(params: ModelParams, n_droplets: int = 2) -> str | None:
-    """None when the bound holds for these parameters; otherwise the reason it does not."""
+def covers(params, n_droplets: int = 2) -> str | None:
+    """None when the bound holds for these parameters (ModelParams or DropletParams); otherwise
+    the reason it does not."""
     if n_droplets != 2:
         return f"{n_droplets} droplets (the bound is for pairs)"
-    if not params.walks:
-        return "the droplet does not walk"
-    if sideways_mass(params) <= 0.0:
-        return f"sideways effective mass {sideways_mass(params):.3g} <= 0 (the walker is unstable to sideways pushes)"
+    drops = params.per_droplet(n_droplets)
+    for i in range(n_droplets):
+        own = drops.own(i)
+        if not own.walks:
+            return "the droplet does not walk"
+        if sideways_mass(own) <= 0.0:
+            return (f"sideways effective mass {sideways_mass(own):.3g} <= 0 (the walker is unstable to "
+                    "sideways pushes)")
     return None
 
 
-def partner_envelope(d: np.ndarray, partner_speed: np.ndarray, params: ModelParams, history: float) -> np.ndarray:
-    """Step 1: bound A [1/(k_F T_F M_e) per kappa] on the partner force at separation d [n]."""
+def partner_envelope(d: np.ndarray, partner_speed: np.ndarray, beta: float, alpha_hat: float, memory: float,
+                     history: float) -> np.ndarray:
+    """Step 1: bound A [1/(k_F T_F M_e) per kappa] on the force of a partner whose wave pushes
+    with ``beta`` at separation d [n] (partner_speed [n])."""
     z = np.linspace(0.0, history, _LAG_NODES)
     w = np.full(_LAG_NODES, 2.0)
     w[1::2] = 4.0
     w[0] = w[-1] = 1.0
     w *= (z[1] - z[0]) / 3.0
     rho = np.maximum(np.asarray(d)[:, None] - np.asarray(partner_speed)[:, None] * z[None, :], 2.0)
-    u = params.alpha_hat * rho * rho / (z[None, :] + 1.0 / params.memory)
+    u = alpha_hat * rho * rho / (z[None, :] + 1.0 / memory)
     damping = (1.0 + 2.0 * u / rho) * np.exp(-u)  # <= 1, and decreasing in rho for rho >= 1
-    return params.beta * BESSEL_ENVELOPE * (w * np.exp(-z) * damping / np.sqrt(rho)).sum(axis=1)
+    return beta * BESSEL_ENVELOPE * (w * np.exp(-z) * damping / np.sqrt(rho)).sum(axis=1)
 
 
-def turn_bounds(pos: np.ndarray, vel: np.ndarray, params: ModelParams, history: float):
+def turn_bounds(pos: np.ndarray, vel: np.ndarray, params, history: float):
     """Steps 1-3 for pairs pos, vel [trajectory, 2, 2]: (b [trajectory, 2] largest future heading
     change of each droplet [rad], speeds [trajectory, 2], w [trajectory] recession speed, d)."""
+    drops = params.per_droplet(2)
     rel = pos[:, 1] - pos[:, 0]
     d = np.linalg.norm(rel, axis=-1)
     w = np.einsum("ni,ni->n", rel, vel[:, 1] - vel[:, 0]) / np.maximum(d, 1e-300)
     speeds = np.linalg.norm(vel, axis=-1)
-    mass = sideways_mass(params)
-    envelope = np.stack([partner_envelope(d, speeds[:, 1], params, history),
-                         partner_envelope(d, speeds[:, 0], params, history)], axis=1)
+    mass = np.array([sideways_mass(drops.own(i)) for i in range(2)])
+    envelope = np.stack([partner_envelope(d, speeds[:, 1 - i], drops.beta[i][1 - i], drops.alpha_hat, drops.memory,
+                                          history) for i in range(2)], axis=1)
     with np.errstate(divide="ignore", invalid="ignore"):
         b = np.where((w > 0)[:, None], 2.0 * envelope / (w[:, None] * np.maximum(speeds, 1e-300) * mass), np.inf)
     return b, speeds, w, d
@@ -101,10 +109,11 @@ def splitter_ahead(pos: np.ndarray, vel: np.ndarray, split_done: np.ndarray, hal
     return ~np.all(clear, axis=1)
 
 
-def decided(pos: np.ndarray, vel: np.ndarray, params: ModelParams, *, history: float = 20.0,
+def decided(pos: np.ndarray, vel: np.ndarray, params, *, history: float = 20.0,
             split_done: np.ndarray | None = None, split_halfwidth: float = 0.0) -> np.ndarray:
     """Pairs [trajectory] that can no longer rebind by the bound above (False where it does not
-    apply). pos, vel [trajectory, 2, 2]; split_done [trajectory, 2] (0/1) with the splitter on."""
+    apply). pos, vel [trajectory, 2, 2]; params: ModelParams or DropletParams; split_done
+    [trajectory, 2] (0/1) with the splitter on."""
     if pos.shape[1] != 2 or covers(params, pos.shape[1]) is not None:
         return np.zeros(pos.shape[0], dtype=bool)
     b, speeds, w, d = turn_bounds(pos, vel, params, history)

@@ -20,12 +20,24 @@ from hom.kernels import status as status_codes
 from hom.kernels import walker
 from hom.numerics import (BESSEL_TABLE_SPACING, DEFAULT_BESSEL, DEFAULT_DT, DEFAULT_HISTORY, DEFAULT_TIERS,
                           DEFAULT_TOL, SPEED_LIMIT_FACTOR, Numerics, bessel_table, record_schedule)
-from hom.params import ModelParams
+from hom.params import DropletParams, ModelParams
 from hom.quadrature import HistoryPlan
 
 __all__ = ["Ensemble", "Numerics", "run_batch", "simulate", "trajectories_dataset", "quadrature_struct"]
 
-def quadrature_struct(plan: HistoryPlan, numerics: Numerics, params: ModelParams, device: str,
+def coupling(params: ModelParams | DropletParams, phase=None, n_drop: int = 2):
+    """(coupling [receiver, source], source_weight [source]) of the kernels' HistoryQuadrature:
+    phase_i phase_j beta_ij / beta_ii and phase_j beta_0j / beta_00 (exactly +-1 for equal
+    droplets). phase: bounce sign of each droplet [droplet] (+1 in phase, -1 out of phase)."""
+    signs = np.ones(n_drop) if phase is None else np.asarray(phase, dtype=np.float64)
+    if signs.shape != (n_drop,) or not np.all(np.abs(signs) == 1.0):
+        raise ParameterError(f"phase must be +1 or -1 for each of the {n_drop} droplets, got {phase!r}")
+    beta = np.array(params.per_droplet(n_drop).beta, dtype=np.float64)
+    ratio = beta / np.diag(beta)[:, None]
+    return signs[:, None] * signs[None, :] * ratio, signs * (beta[0] / beta[0, 0])
+
+
+def quadrature_struct(plan: HistoryPlan, numerics: Numerics, params: ModelParams | DropletParams, device: str,
                       phase=None, n_drop: int = 2):
     """The kernels' :class:`hom.kernels.walker.HistoryQuadrature` for a plan, on ``device``.
 
@@ -45,20 +57,28 @@ def quadrature_struct(plan: HistoryPlan, numerics: Numerics, params: ModelParams
     else:
         q.table = wp.zeros(1, dtype=wp.vec4d, device=device)
         q.inv_delta = 0.0
-    signs = np.ones(n_drop) if phase is None else np.asarray(phase, dtype=np.float64)
-    if signs.shape != (n_drop,) or not np.all(np.abs(signs) == 1.0):
-        raise ParameterError(f"phase must be +1 or -1 for each of the {n_drop} droplets, got {phase!r}")
-    q.phase = wp.array(signs, dtype=wp.float64, device=device)
+    matrix, weight = coupling(params, phase, n_drop)
+    q.coupling = wp.array(matrix, dtype=wp.float64, device=device)
+    q.source_weight = wp.array(weight, dtype=wp.float64, device=device)
     return q
 
 
 class Ensemble:
-    """A batch of independent trajectories of n droplets on one Warp device.
+    """A batch of independent trajectories of n droplets on one Warp device (the solver state).
 
-    positions, velocities: [trajectory, droplet, 2]; the past is a straight line at the initial
-    velocity. ``split_flip`` [trajectory, droplet] (0/1) enables the ad hoc beam splitter with
-    ``split_halfwidth`` > 0 [1/k_F]. ``phase`` [droplet]: bounce sign of each droplet (+1 in
-    phase, the default; -1 half a Faraday period later). Step with :meth:`advance`; read with :meth:`state`.
+    Args:
+        params: the model's kappa, beta, alpha_hat, M_e.
+        positions: droplet positions [1/k_F], shape [trajectory, droplet, 2].
+        velocities: droplet velocities [1/(k_F T_F M_e)], same shape; the past is a straight line
+            at these velocities (the droplets are already walking).
+        numerics: time step, history window and quadrature (:class:`hom.numerics.Numerics`).
+        device: Warp device, "cpu" or "cuda:N".
+        split_flip: [trajectory, droplet] 0/1, the beam splitter's draw for each droplet;
+        split_halfwidth: half width [1/k_F] of the splitter's strip (0: no splitter).
+        phase: bounce sign of each droplet [droplet] (+1 in phase, the default; -1 half a
+            Faraday period later).
+
+    Step with :meth:`advance`; read with :meth:`state`, :meth:`force` and :meth:`wavefield`.
     """
 
     def __init__(
@@ -81,6 +101,7 @@ class Ensemble:
         if velocities.shape != positions.shape:
             raise ParameterError(f"velocities shape {velocities.shape} must equal positions shape {positions.shape}")
         self.params = params
+        self.droplets = params.per_droplet(positions.shape[1])
         self.numerics = numerics
         self.device = device
         self.plan = numerics.plan(params)
@@ -106,6 +127,9 @@ class Ensemble:
         self._quadrature = quadrature_struct(self.plan, numerics, params, dev, phase=self.phase, n_drop=n_drop)
         speed = params.speed if params.walks else 1.0
         self.speed_limit = SPEED_LIMIT_FACTOR * max(speed, 1.0)
+        self._kappa = wp.array(np.array(self.droplets.kappa, dtype=np.float64), dtype=wp.float64, device=dev)
+        self._beta = wp.array(np.array([self.droplets.beta[i][i] for i in range(n_drop)], dtype=np.float64),
+                              dtype=wp.float64, device=dev)
         wp.launch(walker.fill_straight_history, dim=(n_traj, n_drop, cap),
                   inputs=[self.pos, self.vel, numerics.dt, self.hist], device=dev)
 
@@ -118,14 +142,13 @@ class Ensemble:
         """Advance every trajectory by n_steps time steps (one kernel launch)."""
         if n_steps <= 0:
             return
-        prm = self.params
         wp.launch(
             self._kernel,
             dim=self.n_traj,
             inputs=[
                 self.pos, self.vel, self.hist, self.force0, self.pos_pred, self.vel_pred,
                 self.status, self.split_flip, self.split_done, self.step, n_steps,
-                prm.kappa, prm.beta, self._quadrature, self.speed_limit, self.split_halfwidth,
+                self._kappa, self._beta, self._quadrature, self.speed_limit, self.split_halfwidth,
             ],
             device=self.device,
         )
@@ -145,7 +168,7 @@ class Ensemble:
         with this ensemble's quadrature or another one (``numerics``) over the same history."""
         out = wp.zeros((self.n_traj, self.n_drop), dtype=wp.vec2d, device=self.device)
         wp.launch(walker.evaluate_force, dim=(self.n_traj, self.n_drop),
-                  inputs=[self.pos, self.hist, self.step, self.params.beta, self._quadrature_for(numerics), out],
+                  inputs=[self.pos, self.hist, self.step, self._beta, self._quadrature_for(numerics), out],
                   device=self.device)
         return out.numpy()
 
@@ -287,11 +310,21 @@ def simulate(
 ) -> xr.Dataset:
     """Integrate trajectories of any number of droplets and return them as a Dataset.
 
-    positions, velocities: [trajectory, droplet, 2] in 1/k_F and 1/(k_F T_F M_e); the droplets
-    are already walking (straight past at the initial velocity). Returns ``x``, ``y``, ``vx``,
-    ``vy`` with dims (trajectory, droplet, time) and a ``status`` per trajectory (0 ok,
-    1 diverged); the parameters and numerics are attributes. ``phase``: bounce sign per droplet
-    (+1 in phase, -1 out of phase; docs/model.md section 5.5).
+    Args:
+        params: the model's kappa, beta, alpha_hat, M_e.
+        positions: [trajectory, droplet, 2] (or [droplet, 2]) in 1/k_F.
+        velocities: the same shape in 1/(k_F T_F M_e); the droplets are already walking
+            (straight past at the initial velocity).
+        t_end: end time [T_F M_e], a multiple of dt.
+        dt, history, tiers, tol, bessel: the numerics (:class:`hom.numerics.Numerics`).
+        record_every: sampling of the returned trajectories [T_F M_e] (default: t = 0 and t_end).
+        device, threads: Warp device; CPU threads (default every core).
+        split_flip, split_halfwidth: the beam splitter (as :class:`Ensemble`).
+        phase: bounce sign per droplet (+1 in phase, -1 out of phase; docs/model.md 5.5).
+    Returns:
+        Dataset with ``x``, ``y`` [1/k_F], ``vx``, ``vy`` [1/(k_F T_F M_e)], dims (trajectory,
+        droplet, time), and ``status`` [trajectory] (0 ok, 1 diverged); the parameters and the
+        numerics are attributes.
     """
     numerics = Numerics(dt=dt, history=history, tiers=tiers, tol=tol, bessel=bessel)
     positions = np.asarray(positions, dtype=np.float64)
@@ -309,6 +342,14 @@ def simulate(
     return trajectories_dataset(pos, vel, status, np.array(marks) * dt, params, numerics)
 
 
+def _params_attrs(params) -> dict:
+    """netCDF-safe attributes of the parameters (unequal droplets: per-droplet lists, beta row by row)."""
+    if isinstance(params, DropletParams):
+        return {"kappa": list(params.kappa), "beta": [b for row in params.beta for b in row],
+                "alpha_hat": float(params.alpha_hat), "memory": float(params.memory), "speed": list(params.speeds)}
+    return {**{k: float(v) for k, v in params.as_dict().items()}, "speed": float(params.speed)}
+
+
 def trajectories_dataset(pos, vel, status, times, params: ModelParams, numerics: Numerics) -> xr.Dataset:
     """Trajectories as a Dataset: x, y, vx, vy [trajectory, droplet, time] and status
     [trajectory] (attributes from :mod:`hom.variables`); parameters and numerics as attributes."""
@@ -322,10 +363,6 @@ def trajectories_dataset(pos, vel, status, times, params: ModelParams, numerics:
             "droplet": ("droplet", np.arange(pos.shape[1]), variables.attrs("droplet")),
             "time": ("time", np.asarray(times, dtype=float), variables.attrs("time")),
         },
-        attrs={
-            **{k: float(v) for k, v in params.as_dict().items()},
-            "speed": float(params.speed),
-            **{f"numerics_{k}": v for k, v in numerics.as_dict().items()},
-        },
+        attrs={**_params_attrs(params), **{f"numerics_{k}": v for k, v in numerics.as_dict().items()}},
     )
     return ds

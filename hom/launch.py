@@ -34,8 +34,14 @@ SPLITTER_HALFWIDTH = 0.5
 PARALLEL_SEPARATION = 1.2
 
 
-def nominal_launch(tau: float, speed: float, *, r1: float = R1, angle_deg: float = ANGLE_DEG):
-    """Positions and velocities [droplet, 2] without jitter for path difference tau [1/k_F]."""
+def _column(value):
+    """A per-droplet sequence as a column [droplet, 1] (broadcasts over x, y); a number unchanged."""
+    return value if np.ndim(value) == 0 else np.asarray(value, dtype=np.float64)[:, None]
+
+
+def nominal_launch(tau: float, speed, *, r1: float = R1, angle_deg: float = ANGLE_DEG):
+    """Positions and velocities [droplet, 2] without jitter for path difference tau [1/k_F];
+    speed [1/(k_F T_F M_e)]: one number, or one per droplet."""
     if not (0.0 <= tau < r1):
         raise ParameterError(f"tau = {tau:g} is out of range; allowed [0, r1 = {r1:g})")
     if not (0.0 < angle_deg < 180.0):
@@ -45,12 +51,13 @@ def nominal_launch(tau: float, speed: float, *, r1: float = R1, angle_deg: float
     u1 = np.array([-math.sin(half), -math.cos(half)])
     u2 = np.array([math.sin(half), -math.cos(half)])
     pos = np.stack([r1 * u1, (r1 - tau) * u2])
-    vel = -speed * np.stack([u1, u2])
+    vel = -_column(speed) * np.stack([u1, u2])
     return pos, vel
 
 
-def disk_jitter(seed: int, index: np.ndarray, n_droplets: int, diameter: float) -> np.ndarray:
-    """Uniform offsets in a disk of the given diameter [1/k_F], shape [len(index), droplet, 2].
+def disk_jitter(seed: int, index: np.ndarray, n_droplets: int, diameter) -> np.ndarray:
+    """Uniform offsets in a disk of the given diameter [1/k_F] (one number, or one per droplet),
+    shape [len(index), droplet, 2].
 
     Each realisation has its own generator seeded by (seed, global index): reproducible and
     independent of chunking.
@@ -60,26 +67,27 @@ def disk_jitter(seed: int, index: np.ndarray, n_droplets: int, diameter: float) 
     for k, g in enumerate(index):
         rng = np.random.default_rng([int(seed), int(g)])
         u = rng.random((n_droplets, 2))
-        radius = 0.5 * diameter * np.sqrt(u[:, 0])
+        radius = 0.5 * (diameter if np.ndim(diameter) == 0 else np.asarray(diameter, dtype=np.float64)) * np.sqrt(u[:, 0])
         theta = 2.0 * math.pi * u[:, 1]
         out[k, :, 0] = radius * np.cos(theta)
         out[k, :, 1] = radius * np.sin(theta)
     return out
 
 
-def aimed_at_origin(positions: np.ndarray, speed: float) -> np.ndarray:
-    """Velocities [..., 2] of magnitude ``speed`` pointing from each position [..., 2] at the origin."""
+def aimed_at_origin(positions: np.ndarray, speed) -> np.ndarray:
+    """Velocities [..., droplet, 2] of magnitude ``speed`` (one number, or one per droplet)
+    pointing from each position [..., droplet, 2] at the origin."""
     norm = np.linalg.norm(positions, axis=-1, keepdims=True)
     if np.any(norm == 0.0):
         raise ParameterError("a start point lies at the origin: no direction to aim at; allowed r2 = r1 - tau > d_hat lambda_F / 2")
-    return -speed * positions / norm
+    return -_column(speed) * positions / norm
 
 
 def hom_launch(
     tau: float,
-    speed: float,
+    speed,
     *,
-    d_hat: float,
+    d_hat,
     seed: int,
     realisations: np.ndarray,
     r1: float = R1,
@@ -89,6 +97,8 @@ def hom_launch(
 ):
     """Positions and velocities [realisation, droplet, 2] for one tau [1/k_F].
 
+    speed [1/(k_F T_F M_e)] and d_hat (the jitter disk's diameter / lambda_F): one number for
+    equal droplets, or one per droplet (docs/model.md section 1.1).
     ``realisations`` are global realisation indices; jitter is drawn per (seed, index, tau-free),
     so the same index gets the same jitter at every tau (common random numbers across the curve).
     aim: after the jitter, point each velocity from its start at the origin (the paper); False
@@ -100,7 +110,7 @@ def hom_launch(
     positions = np.broadcast_to(pos, (n, 2, 2)).copy()
     velocities = np.broadcast_to(vel, (n, 2, 2)).copy()
     if jitter:
-        positions += disk_jitter(seed, realisations, 2, LAMBDA_F * d_hat)
+        positions += disk_jitter(seed, realisations, 2, LAMBDA_F * (d_hat if np.ndim(d_hat) == 0 else np.asarray(d_hat)))
         if aim:
             velocities = aimed_at_origin(positions, speed)
     return positions, velocities

@@ -10,14 +10,14 @@ from __future__ import annotations
 
 import dataclasses
 import enum
-import functools
 import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy import integrate, optimize, special
+
 
 from hom.errors import ParameterError
+from hom.free_walker import free_speed, sideways_mass, walking_threshold  # noqa: F401
 from hom.paper import PAPER_POINTS, PAPER_PRINTED_D_HAT
 
 G = 9.81  # gravitational acceleration [m/s^2]
@@ -53,80 +53,6 @@ def _check_range(name: str, value: float, lo: float, hi: float, *, lo_open=True,
         rb = ")" if hi_open else "]"
         raise ParameterError(f"{name} = {value:g} is out of range; allowed {lb}{lo:g}, {hi:g}{rb}")
     return value
-
-
-def free_speed(beta: float, alpha_hat: float = 0.0, memory: float = math.inf) -> float:
-    """Speed V [1/(k_F T_F M_e)] of a straight steady walker, 0.0 if it does not walk.
-
-    alpha_hat = 0: closed form V = sqrt((2 beta - 1 - sqrt(1 + 4 beta)) / 2) (walks for beta > 2).
-    alpha_hat > 0: positive root of V = beta * I(V), docs/model.md section 4, by quadrature.
-    """
-    if alpha_hat == 0.0:
-        if beta <= 2.0:
-            return 0.0
-        return math.sqrt((2.0 * beta - 1.0 - math.sqrt(1.0 + 4.0 * beta)) / 2.0)
-    eps = 1.0 / memory
-
-    def drive(v: float) -> float:  # beta * I(V) / V - 1
-        def integrand(z):
-            decay = math.exp(-alpha_hat * v * v * z * z / (z + eps) - z)
-            return (special.j1(v * z) + 2 * alpha_hat * v * z * special.j0(v * z) / (z + eps)) * decay
-
-        value, _ = integrate.quad(integrand, 0.0, 60.0, limit=400, epsabs=1e-13, epsrel=1e-12)
-        return beta * value / v - 1.0
-
-    lo = 1e-4
-    if drive(lo) <= 0.0:
-        return 0.0
-    hi = max(1.0, math.sqrt(beta)) * 2.0
-    while drive(hi) > 0.0:
-        hi *= 2.0
-    return optimize.brentq(drive, lo, hi, xtol=1e-14, rtol=1e-13)
-
-
-def walking_threshold(alpha_hat: float = 0.0, memory: float = math.inf) -> float:
-    """Smallest beta at which a steady walker exists: 1 / lim_{V->0} I(V)/V.
-
-    For alpha_hat = 0 this is 2. For alpha_hat > 0 the small-V limit of the integrand gives
-    I(V)/V -> int_0^inf (z/2 + 2 alpha_hat z / (z + eps)) e^{-z} dz.
-    """
-    if alpha_hat == 0.0:
-        return 2.0
-    eps = 1.0 / memory
-    # int_0^inf z e^{-z} / (z + eps) dz = 1 - eps e^{eps} E1(eps)
-    tail = 1.0 - eps * math.exp(eps) * special.exp1(eps)
-    return 1.0 / (0.5 + 2.0 * alpha_hat * tail)
-
-
-def sideways_mass(params: "ModelParams") -> float:
-    """Sideways effective mass M [T_F M_e] of a free walker: kappa plus the wave's added mass.
-
-    A steady sideways force F turns a walker of speed V at the rate F / (M V) (a wide circle
-    at linear order). The chord to the past point at lag z is tilted by Omega z / 2 from the
-    heading, so the wave adds (1/V) int_0^inf (z/2) f(Vz, z) e^-z dz, where f(rho, z) =
-    beta [J1(rho) + 2 alpha_hat rho J0(rho) / (z + eps)] exp(-alpha_hat rho^2 / (z + eps)) is the
-    force along the chord: at alpha_hat = 0 that is beta / (2 (1 + V^2)^(3/2)) (docs/model.md 5.3).
-    NaN for a droplet that does not walk.
-    """
-    v = params.speed
-    if v <= 0.0:
-        return math.nan
-    return _cached_mass(params.kappa, params.beta, params.alpha_hat, params.memory, v)
-
-
-@functools.lru_cache(maxsize=256)
-def _cached_mass(kappa: float, beta: float, alpha_hat: float, memory: float, v: float) -> float:
-    if alpha_hat == 0.0:
-        return kappa + beta / (2.0 * (1.0 + v * v) ** 1.5)
-    eps = 1.0 / memory
-
-    def integrand(z):
-        rho = v * z
-        decay = math.exp(-alpha_hat * rho * rho / (z + eps) - z)
-        return 0.5 * z * (special.j1(rho) + 2.0 * alpha_hat * rho * special.j0(rho) / (z + eps)) * decay
-
-    value, _ = integrate.quad(integrand, 0.0, 60.0, limit=400, epsabs=1e-13, epsrel=1e-12)
-    return kappa + beta * value / v
 
 
 @dataclass(frozen=True)
@@ -178,6 +104,74 @@ class ModelParams:
 
     def as_dict(self) -> dict[str, float]:
         return dataclasses.asdict(self)
+
+    def per_droplet(self, n: int) -> DropletParams:
+        """The same parameters for each of n equal droplets."""
+        return DropletParams(kappa=(self.kappa,) * n, beta=((self.beta,) * n,) * n, alpha_hat=self.alpha_hat,
+                             memory=self.memory)
+
+
+@dataclass(frozen=True)
+class DropletParams:
+    """Droplets that differ (docs/model.md section 1.1): each has its own kappa_i, and the wave of
+    droplet j pushes droplet i with beta_ij = m_i g A_j k_F^2 T_F M_e^2 / D_i; the bath sets
+    alpha_hat and M_e for all.
+
+    kappa: [droplet] in T_F M_e. beta: [receiver][source] (beta[i][i] is droplet i's own).
+    """
+
+    kappa: tuple
+    beta: tuple
+    alpha_hat: float = 0.0
+    memory: float = 10.0
+
+    def __post_init__(self):
+        n = len(self.kappa)
+        if n < 1 or len(self.beta) != n or any(len(row) != n for row in self.beta):
+            raise ParameterError(f"beta must be a {n} x {n} matrix for {n} droplets")
+        object.__setattr__(self, "kappa", tuple(_check_range("kappa", k, 0.0, 1e6) for k in self.kappa))
+        object.__setattr__(self, "beta", tuple(tuple(_check_range("beta", b, 0.0, 1e4) for b in row) for row in self.beta))
+        object.__setattr__(self, "alpha_hat", _check_range("alpha_hat", self.alpha_hat, 0.0, 10.0, lo_open=False))
+        object.__setattr__(self, "memory", _check_range("memory", self.memory, 1.0, 1e6))
+
+    @property
+    def n_droplets(self) -> int:
+        return len(self.kappa)
+
+    def own(self, i: int) -> "ModelParams":
+        """Droplet i alone: its kappa and its own wave's beta_ii."""
+        return ModelParams(kappa=self.kappa[i], beta=self.beta[i][i], alpha_hat=self.alpha_hat, memory=self.memory)
+
+    @property
+    def speeds(self) -> tuple:
+        """Each droplet's free walking speed V_i [1/(k_F T_F M_e)]."""
+        return tuple(self.own(i).speed for i in range(self.n_droplets))
+
+    @property
+    def speed(self) -> float:
+        """The fastest droplet's free speed (sets the quadrature and the speed limit)."""
+        return max(self.speeds)
+
+    @property
+    def threshold(self) -> float:
+        return self.own(0).threshold
+
+    @property
+    def walks(self) -> bool:
+        return all(self.own(i).walks for i in range(self.n_droplets))
+
+    def require_walking(self, where: str = "") -> None:
+        for i in range(self.n_droplets):
+            self.own(i).require_walking(f"{where} droplet {i + 1}".strip())
+
+    def per_droplet(self, n: int) -> "DropletParams":
+        if n != self.n_droplets:
+            raise ParameterError(f"these parameters are for {self.n_droplets} droplets, not {n}")
+        return self
+
+    def as_dict(self) -> dict:
+        return {"kappa": list(self.kappa), "beta": [list(r) for r in self.beta], "alpha_hat": self.alpha_hat,
+                "memory": self.memory}
 
 
 _SPEED_CACHE: dict[tuple[float, float, float], float] = {}
@@ -346,6 +340,18 @@ def bath_curves(*, drags=(0.17, 0.33), diameters_mm=(0.6, 0.7, 0.8, 0.9, 1.0), g
                 bs.append(p.beta)
             out[(c, d)] = (np.array(ks), np.array(bs), gammas)
     return out
+
+
+def droplets_from_bath(points: list[BathPoint]) -> DropletParams:
+    """Unequal droplets on one bath (their from_bath points share Gamma, the bath and alpha):
+    kappa_i from droplet i, beta_ij = beta_ii A_j / A_i (docs/model.md section 1.1)."""
+    first = points[0].params
+    for bp in points[1:]:
+        if abs(bp.params.memory - first.memory) > 1e-12 * first.memory or bp.params.alpha_hat != first.alpha_hat:
+            raise ParameterError("droplets of one pair must share the bath: the same gamma_ratio and alpha_model")
+    beta = tuple(tuple(bi.params.beta * bj.amplitude / bi.amplitude for bj in points) for bi in points)
+    return DropletParams(kappa=tuple(bp.params.kappa for bp in points), beta=beta, alpha_hat=first.alpha_hat,
+                         memory=first.memory)
 
 
 def paper_table(drags=(0.17, 0.33), a_As=(math.sqrt(2.0), 1.7), *, printed_d_hat: bool = False) -> list[dict]:

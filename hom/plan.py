@@ -13,12 +13,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from hom.cf import LAMBDA_F
-from hom.config import SweepConfig
+from hom.config import SweepConfig, point_droplets
 from hom.early_stop import covers
 from hom.errors import ParameterError
 from hom.launch import disk_jitter, hom_launch
 from hom.numerics import Numerics
-from hom.params import ModelParams
+from hom.params import DropletParams, ModelParams
 
 
 @dataclass(frozen=True)
@@ -72,10 +72,14 @@ def phase_signs(cfg: SweepConfig) -> np.ndarray:
     return np.array([1.0, 1.0 if cfg.section("launch")["phase"] == "in" else -1.0])
 
 
-def point_params(cfg: SweepConfig, point: int) -> ModelParams:
-    """The model parameters of a resolved config's point."""
-    pt = cfg.points[point]
-    return ModelParams(kappa=pt["kappa"], beta=pt["beta"], alpha_hat=pt["alpha_hat"], memory=pt["memory"])
+def point_params(cfg: SweepConfig, point: int) -> ModelParams | DropletParams:
+    """The model parameters of a resolved config's point (DropletParams for unequal droplets)."""
+    return point_droplets(cfg.points[point])
+
+
+def _unequal(point: dict) -> bool:
+    sizes = point.get("droplet_d_hat")
+    return bool(sizes) and sizes[0] != sizes[1]
 
 
 def run_numerics(cfg: SweepConfig) -> Numerics:
@@ -103,16 +107,19 @@ def chunk_launch(cfg: SweepConfig, chunk: Chunk):
     launch = cfg.section("launch")
     seed = cfg.data["seed"]
     index = np.arange(chunk.start, chunk.stop)
-    speed = point["speed"]
+    unequal = _unequal(point)
+    speed = point["droplet_speed"] if unequal else point["speed"]  # each droplet at its own free speed
+    d_hat = point["droplet_d_hat"] if unequal else point["d_hat"]
     if cfg.data["experiment"] == "parallel":
         half = 0.5 * launch["separation"] * LAMBDA_F
         pos = np.broadcast_to(np.array([[-half, 0.0], [half, 0.0]]), (index.size, 2, 2)).copy()
-        vel = np.broadcast_to(np.array([[0.0, speed], [0.0, speed]]), (index.size, 2, 2)).copy()
+        v1, v2 = (speed, speed) if not unequal else speed
+        vel = np.broadcast_to(np.array([[0.0, v1], [0.0, v2]]), (index.size, 2, 2)).copy()
         if launch["jitter"]:
-            pos += disk_jitter(seed, index, 2, LAMBDA_F * point["d_hat"])
+            pos += disk_jitter(seed, index, 2, LAMBDA_F * (np.asarray(d_hat) if unequal else d_hat))
     else:
         tau = cfg.taus[chunk.tau] * LAMBDA_F
-        pos, vel = hom_launch(tau, speed, d_hat=point["d_hat"], seed=seed, realisations=index,
+        pos, vel = hom_launch(tau, speed, d_hat=d_hat, seed=seed, realisations=index,
                               r1=launch["r1"], angle_deg=chunk_angle(cfg, chunk), jitter=launch["jitter"],
                               aim=launch["aim"])
     flips = np.zeros((index.size, 2), dtype=np.int32)

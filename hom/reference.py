@@ -46,10 +46,17 @@ def history_weights(dt: float, window: float) -> np.ndarray:
 
 
 class ReferenceWalkers:
-    """Trajectories [traj, droplet, 2] stepped with numpy; history as a growing list."""
+    """Trajectories [traj, droplet, 2] stepped with numpy; history as a growing list.
+
+    kappa: a number, or one per droplet; beta: a number, or a matrix [receiver i, source j]
+    (beta_ij: droplet j's wave on droplet i; unequal droplets, docs/model.md section 1.1).
+    """
 
     def __init__(self, kappa, beta, alpha_hat, memory, positions, velocities, *, dt, window):
-        self.kappa, self.beta, self.alpha_hat = kappa, beta, alpha_hat
+        kappa = np.asarray(kappa, dtype=float)
+        self.kappa = kappa[None, :, None] if kappa.ndim == 1 else kappa
+        self.beta = np.asarray(beta, dtype=float)
+        self.alpha_hat = alpha_hat
         self.eps = 1.0 / memory
         self.dt = dt
         self.w = history_weights(dt, window)
@@ -75,6 +82,8 @@ class ReferenceWalkers:
         weighted = (self.w[:, None, None, None] * g)[..., None] * d
         if sign is not None:
             weighted = weighted * np.asarray(sign, dtype=float)[None, None, :, :, None]
+        if self.beta.ndim == 2:
+            return (weighted * self.beta[None, None, :, :, None]).sum(axis=(0, 3))
         return self.beta * weighted.sum(axis=(0, 3))
 
     def step(self):

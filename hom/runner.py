@@ -20,6 +20,7 @@ from hom.config import SweepConfig, resolve
 from hom.device import default_threads, device_summary, init_warp
 from hom.engine import run_batch
 from hom.errors import ConfigError
+from hom.params import DropletParams
 from hom.plan import (Chunk, chunk_launch, early_stop_notes, phase_signs, plan_chunks, point_params, record_marks,
                       run_numerics, splitter_halfwidth)
 from hom.store import OutputLock, PartStore, assemble, git_commit, write_netcdf
@@ -44,6 +45,7 @@ def run_chunks(config_json: str, chunks: list[Chunk], threads: int | None = None
         point_params(cfg, chunks[0].point), pos0, vel0, t_end=run["t_end"], numerics=run_numerics(cfg), marks=marks,
         device=run["device"], threads=threads, split_flip=flips, early_stop=run["early_stop"], return_decided=True,
         phase=phase_signs(cfg), split_halfwidth=splitter_halfwidth(cfg))
+    unequal = isinstance(point_params(cfg, chunks[0].point), DropletParams)
     index = {m: k for k, m in enumerate(marks)}
     w = [index[m] for m in window]
     t = [index[m] for m in traj]
@@ -52,7 +54,8 @@ def run_chunks(config_json: str, chunks: list[Chunk], threads: int | None = None
     for c in chunks:
         sl = slice(start, start + c.size)
         start += c.size
-        result = classify(pos[sl][:, :, w], vel[sl][:, :, w], sample_dt=sample_dt, status=status[sl])
+        result = classify(pos[sl][:, :, w], vel[sl][:, :, w], sample_dt=sample_dt, status=status[sl],
+                          unequal=unequal)
         result.update(status=status[sl].astype(np.int8), decided_at=decided_at[sl],
                       final_position=pos[sl][:, :, -1], final_velocity=vel[sl][:, :, -1])
         if traj:

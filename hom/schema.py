@@ -107,8 +107,10 @@ SCHEMA: dict[str, dict[str, Key]] = {
 
 POINT: dict[str, Key] = {
     "name": Key(str, None, "", "text", "label of the point (e.g. A)"),
-    "d_hat": Key(_NUM, None, "1", "(0, 1]", _words("d_hat"), 0.0, 1.0),
-    "diameter_mm": Key(_NUM, None, "mm", "(0, 5]", _words("diameter_mm") + " (instead of d_hat)", 0.0, 5.0),
+    "d_hat": Key((int, float, list), None, "1", "(0, 1], or [d1, d2]",
+                 _words("d_hat") + "; a list gives droplet 1 and droplet 2", 0.0, 1.0),
+    "diameter_mm": Key((int, float, list), None, "mm", "(0, 5], or [d1, d2]",
+                       _words("diameter_mm") + " (instead of d_hat); a list gives droplet 1 and droplet 2", 0.0, 5.0),
     "gamma_ratio": Key(_NUM, None, "1", "(0, 1)", _words("gamma_ratio"), 0.0, 1.0),
     "drag": Key(_NUM, 0.17, "1", "(0, 10]", _words("drag"), 0.0, 10.0),
     "a_A": Key(_NUM, CALIBRATED_A_A, "1", "(0, 100]", f"wave amplitude prefactor (uncertain; {CALIBRATED_A_A:g}: calibrated)", 0.0, 100.0),

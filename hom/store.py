@@ -225,6 +225,8 @@ def assemble(cfg: SweepConfig, parts: PartStore, chunks: list[Chunk], *, command
         coords["angle"] = ("angle", np.array(angles, dtype=float), variables.attrs("angle"))
     for k in variables.POINT_VARIABLES:
         coords[k] = ("point", np.array([p[k] for p in cfg.points], dtype=float), variables.attrs(k))
+    for k in variables.DROPLET_VARIABLES:
+        coords[k] = (("point", "droplet"), np.array([p[k] for p in cfg.points], dtype=float), variables.attrs(k))
     if traj:
         tdims = ddims + ("time",)
         coords["time"] = ("time", np.array(traj) * dt, variables.attrs("time"))

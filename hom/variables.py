@@ -81,12 +81,21 @@ POINT_VARIABLES: dict[str, Var] = {
     "alpha_hat": Var("spatial damping alpha_hat"),
     "memory": Var("memory M_e"),
     "speed": Var("free walking speed V", SPEED),
+    "diameter_ratio": Var("droplet 2 diameter / droplet 1 diameter d2/d1"),
+}
+
+#: Per-droplet numbers of each point, on (point, droplet) (unequal droplets: docs/model.md 1.1).
+DROPLET_VARIABLES: dict[str, Var] = {
+    "droplet_diameter_mm": Var("diameter of each droplet", "mm"),
+    "droplet_d_hat": Var("diameter / Faraday wavelength of each droplet"),
+    "droplet_kappa": Var("dimensionless mass kappa_i of each droplet"),
+    "droplet_speed": Var("free walking speed V_i of each droplet", SPEED),
 }
 
 
 def attrs(name: str) -> dict:
     """CF attributes of a dataset variable or coordinate by name."""
-    for table in (VARIABLES, COORDINATES, POINT_VARIABLES):
+    for table in (VARIABLES, COORDINATES, POINT_VARIABLES, DROPLET_VARIABLES):
         if name in table:
             out = table[name].attrs()
             if name == "outcome":

@@ -28,8 +28,10 @@ class HistoryQuadrature:
     last tier; corr: end correction of the trapezoid weights; dt [T_F M_e];
     inv_zeps[l] = 1 / (l dt + 1/M_e); alpha_hat: spatial damping; table: (J0, J0', J1/x, (J1/x)')
     at x = k / inv_delta, used when inv_delta > 0 (else the exact Bessel functions);
-    phase[j]: sign of droplet j's bounce (+1, or -1 half a Faraday period later). Droplet j's
-    wave acts on droplet i with the sign phase[i] * phase[j] (docs/model.md section 5.5).
+    coupling[i, j]: the weight of droplet j's wave in the force on droplet i relative to i's own,
+    phase_i phase_j beta_ij / beta_ii (bounce signs, docs/model.md section 5.5; unequal droplets,
+    section 1.1); source_weight[j]: the weight of droplet j's wave in the height, phase_j
+    beta_0j / beta_00 (1 for droplet 1 in phase).
     """
 
     tier_start: wp.array(dtype=int)
@@ -41,7 +43,8 @@ class HistoryQuadrature:
     alpha_hat: wp.float64
     table: wp.array(dtype=wp.vec4d)
     inv_delta: wp.float64
-    phase: wp.array(dtype=wp.float64)
+    coupling: wp.array2d(dtype=wp.float64)
+    source_weight: wp.array(dtype=wp.float64)
 
 
 @wp.func
@@ -66,29 +69,34 @@ def bessel_table(x: wp.float64, table: wp.array(dtype=wp.vec4d), inv_delta: wp.f
 
 
 @wp.func
-def wave_push(d: wp.vec2d, a: wp.float64, q: HistoryQuadrature, height: int) -> wp.vec2d:
+def _bessel(rho: wp.float64, q: HistoryQuadrature) -> wp.vec2d:
+    """(J0(rho), J1(rho)/rho) from ``q.table`` when q.inv_delta > 0, else exact."""
+    if q.inv_delta > wp.float64(0.0):
+        return bessel_table(rho, q.table, q.inv_delta)
+    return bessel_j0_j1x(rho)
+
+
+@wp.func
+def wave_push(d: wp.vec2d, a: wp.float64, q: HistoryQuadrature) -> wp.vec2d:
     """-grad_r of J0(|r - p|) exp(-a |r - p|^2) at r - p = d (a = alpha_hat / (z + eps)).
 
     = d * (J1(rho)/rho + 2 a J0(rho)) * exp(-a rho^2): regular at rho = 0, where it vanishes.
-    With ``height`` != 0, the wave itself instead: (J0(rho) exp(-a rho^2), 0).
-    Bessel functions from ``q.table`` when q.inv_delta > 0, else exact.
     """
     rho2 = wp.dot(d, d)
-    rho = wp.sqrt(rho2)
-    b = wp.vec2d()
-    if q.inv_delta > wp.float64(0.0):
-        b = bessel_table(rho, q.table, q.inv_delta)
-    else:
-        b = bessel_j0_j1x(rho)
-    damped = q.alpha_hat > wp.float64(0.0)
-    if height != 0:
-        g = b[0]
-        if damped:
-            g = g * wp.exp(-a * rho2)
-        return wp.vec2d(g, wp.float64(0.0))
-    if not damped:
+    b = _bessel(wp.sqrt(rho2), q)
+    if not (q.alpha_hat > wp.float64(0.0)):
         return d * b[1]
     return d * ((b[1] + wp.float64(2.0) * a * b[0]) * wp.exp(-a * rho2))
+
+
+@wp.func
+def wave_height(d: wp.vec2d, a: wp.float64, q: HistoryQuadrature) -> wp.vec2d:
+    """The wave J0(|r - p|) exp(-a |r - p|^2) at r - p = d, in the x component."""
+    rho2 = wp.dot(d, d)
+    g = _bessel(wp.sqrt(rho2), q)[0]
+    if q.alpha_hat > wp.float64(0.0):
+        g = g * wp.exp(-a * rho2)
+    return wp.vec2d(g, wp.float64(0.0))
 
 
 @wp.func
@@ -105,86 +113,94 @@ def gregory_weight(idx: int, n: int, far_end: int, corr: wp.array(dtype=wp.float
 
 @wp.func
 def source_sign(q: HistoryQuadrature, i: int, j: int) -> wp.float64:
-    """Sign with which droplet j's wave acts on droplet i (on a point that is no droplet: i < 0)."""
-    sign = q.phase[j]
+    """Weight with which droplet j's wave acts on droplet i (on a point that is no droplet: i < 0)."""
     if i >= 0:
-        sign = sign * q.phase[i]
-    return sign
+        return q.coupling[i, j]
+    return q.source_weight[j]
 
 
-@wp.func
-def history_force(
-    b: int,
-    i: int,
-    r: wp.vec2d,
-    eval_pos: wp.array2d(dtype=wp.vec2d),
-    hist: wp.array3d(dtype=wp.vec2d),
-    step: int,
-    q: HistoryQuadrature,
-    height: int,
-) -> wp.vec2d:
-    """Sum over all droplets' pasts of the wave push on droplet i at r, at absolute step ``step``
-    (or, with ``height`` != 0, of the wave height at r in the x component; i = -1 for a point
-    that is no droplet).
+def history_sum(term):
+    """A @wp.func summing ``term(d, a, q)`` (wave_push or wave_height) over every droplet's past:
+    one compiled function per term, so no runtime switch sits in the inner loop."""
 
-    Lag 0 is the droplets' evaluation positions ``eval_pos[b, j]``; lag l >= 1 is read from the
-    ring (``step`` >= cap, so ``step - l`` is never negative). Tier k spans lags from its aligned
-    start to the next tier's aligned start, every tier_stride[k] steps, with an end-corrected
-    trapezoid rule; the last tier has n_last intervals and a plain cut. Each source droplet's
-    sum enters with the sign q.phase[i] * q.phase[j] (q.phase[j] for a point that is no droplet).
-    Returns force / beta.
-    """
-    cap = hist.shape[2]
-    n_drop = eval_pos.shape[1]
-    n_tiers = q.tier_stride.shape[0]
-    dt = q.dt
-    total = wp.vec2d(wp.float64(0.0), wp.float64(0.0))
-    zero = wp.vec2d(wp.float64(0.0), wp.float64(0.0))
-    # sources two at a time: one pass over the lags serves both (weights, decay and ring slot
-    # are the same); each keeps its own sum, added in source order as one at a time would be
-    for j0 in range(0, n_drop, 2):
-        j1 = j0 + 1
-        pair = j1 < n_drop
-        acc0 = zero
-        acc1 = zero
-        l_start = int(0)
-        for k in range(n_tiers):
-            m = q.tier_stride[k]
-            far_end = int(1)
-            n = q.n_last
-            if k + 1 < n_tiers:
-                nxt = q.tier_start[k + 1]
-                m_next = q.tier_stride[k + 1]
-                l_end = nxt + (step - nxt) % m_next  # first lag >= nxt on the next tier's grid
-                n = (l_end - l_start) / m
-            else:
-                far_end = 0
-            h = dt * wp.float64(float(m))
-            decay = wp.exp(-dt * wp.float64(float(l_start)))
-            step_decay = wp.exp(-h)
-            slot = (step - l_start) % cap
-            for idx in range(n + 1):
-                lag = l_start + idx * m
-                w = h * gregory_weight(idx, n, far_end, q.corr) * decay
-                a = q.alpha_hat * q.inv_zeps[lag]
-                if lag == 0:  # the newest points; a droplet's own vanishes
-                    if j0 != i:
-                        acc0 += w * wave_push(r - eval_pos[b, j0], a, q, height)
-                    if pair and j1 != i:
-                        acc1 += w * wave_push(r - eval_pos[b, j1], a, q, height)
+    @wp.func
+    def summed(
+        b: int,
+        i: int,
+        r: wp.vec2d,
+        eval_pos: wp.array2d(dtype=wp.vec2d),
+        hist: wp.array3d(dtype=wp.vec2d),
+        step: int,
+        q: HistoryQuadrature,
+    ) -> wp.vec2d:
+        """Sum over all droplets' pasts of the term at r for droplet i (i = -1: a point that is
+        no droplet), at absolute step ``step``.
+
+        Lag 0 is the droplets' evaluation positions ``eval_pos[b, j]``; lag l >= 1 is read from the
+        ring (``step`` >= cap, so ``step - l`` is never negative). Tier k spans lags from its aligned
+        start to the next tier's aligned start, every tier_stride[k] steps, with an end-corrected
+        trapezoid rule; the last tier has n_last intervals and a plain cut. Each source droplet's
+        sum enters with the weight q.coupling[i, j] (q.source_weight[j] for a point that is no droplet).
+        Returns the summed term (for wave_push: the force / beta; for wave_height: h in x).
+        """
+        cap = hist.shape[2]
+        n_drop = eval_pos.shape[1]
+        n_tiers = q.tier_stride.shape[0]
+        dt = q.dt
+        total = wp.vec2d(wp.float64(0.0), wp.float64(0.0))
+        zero = wp.vec2d(wp.float64(0.0), wp.float64(0.0))
+        # sources two at a time: one pass over the lags serves both (weights, decay and ring slot
+        # are the same); each keeps its own sum, added in source order as one at a time would be
+        for j0 in range(0, n_drop, 2):
+            j1 = j0 + 1
+            pair = j1 < n_drop
+            acc0 = zero
+            acc1 = zero
+            l_start = int(0)
+            for k in range(n_tiers):
+                m = q.tier_stride[k]
+                far_end = int(1)
+                n = q.n_last
+                if k + 1 < n_tiers:
+                    nxt = q.tier_start[k + 1]
+                    m_next = q.tier_stride[k + 1]
+                    l_end = nxt + (step - nxt) % m_next  # first lag >= nxt on the next tier's grid
+                    n = (l_end - l_start) / m
                 else:
-                    acc0 += w * wave_push(r - hist[b, j0, slot], a, q, height)
-                    if pair:
-                        acc1 += w * wave_push(r - hist[b, j1, slot], a, q, height)
-                decay *= step_decay
-                slot -= m
-                if slot < 0:
-                    slot += cap
-            l_start = l_start + n * m
-        total += source_sign(q, i, j0) * acc0
-        if pair:
-            total += source_sign(q, i, j1) * acc1
-    return total
+                    far_end = 0
+                h = dt * wp.float64(float(m))
+                decay = wp.exp(-dt * wp.float64(float(l_start)))
+                step_decay = wp.exp(-h)
+                slot = (step - l_start) % cap
+                for idx in range(n + 1):
+                    lag = l_start + idx * m
+                    w = h * gregory_weight(idx, n, far_end, q.corr) * decay
+                    a = q.alpha_hat * q.inv_zeps[lag]
+                    if lag == 0:  # the newest points; a droplet's own vanishes
+                        if j0 != i:
+                            acc0 += w * term(r - eval_pos[b, j0], a, q)
+                        if pair and j1 != i:
+                            acc1 += w * term(r - eval_pos[b, j1], a, q)
+                    else:
+                        acc0 += w * term(r - hist[b, j0, slot], a, q)
+                        if pair:
+                            acc1 += w * term(r - hist[b, j1, slot], a, q)
+                    decay *= step_decay
+                    slot -= m
+                    if slot < 0:
+                        slot += cap
+                l_start = l_start + n * m
+            total += source_sign(q, i, j0) * acc0
+            if pair:
+                total += source_sign(q, i, j1) * acc1
+        return total
+
+    return summed
+
+
+#: Sum of the wave push (force / beta) on a droplet, and the wave height at a point.
+history_force = history_sum(wave_push)
+history_height = history_sum(wave_height)
 
 
 @wp.kernel
@@ -214,15 +230,16 @@ def advance_heun(
     split_done: wp.array2d(dtype=int),
     step0: int,
     n_steps: int,
-    kappa: wp.float64,
-    beta: wp.float64,
+    kappa: wp.array(dtype=wp.float64),
+    beta: wp.array(dtype=wp.float64),
     q: HistoryQuadrature,
     speed_limit: wp.float64,
     split_halfwidth: wp.float64,
 ):
     """Advance trajectory b by n_steps modified-Euler (Heun) steps from absolute step step0.
 
-    kappa r'' + r' = F(r, t): predictor with F at (r_n, t_n), corrector with F at the predicted
+    kappa_i r_i'' + r_i' = F_i(r, t) for droplet i, F_i = beta[i] times its history sum
+    (kappa [droplet], beta[i] = beta_ii; the coupling of the others is in q): predictor with F at (r_n, t_n), corrector with F at the predicted
     (r*, t_n + dt), both with the full history. A trajectory whose speed exceeds speed_limit or
     turns NaN is marked STATUS_DIVERGED and frozen; the others are unaffected.
     If split_halfwidth > 0 the ad hoc beam splitter acts once per droplet on entering |x| < it.
@@ -233,12 +250,11 @@ def advance_heun(
     n_drop = pos.shape[1]
     cap = hist.shape[2]
     dt = q.dt
-    inv_kappa = wp.float64(1.0) / kappa
     half_dt = wp.float64(0.5) * dt
     for n in range(step0, step0 + n_steps):
         for i in range(n_drop):
-            f = beta * history_force(b, i, pos[b, i], pos, hist, n, q, 0)
-            acc = (f - vel[b, i]) * inv_kappa
+            f = beta[i] * history_force(b, i, pos[b, i], pos, hist, n, q)
+            acc = (f - vel[b, i]) * (wp.float64(1.0) / kappa[i])
             force0[b, i] = acc
             pos_pred[b, i] = pos[b, i] + dt * vel[b, i]
             vel_pred[b, i] = vel[b, i] + dt * acc
@@ -246,8 +262,8 @@ def advance_heun(
             hist[b, i, n % cap] = pos[b, i]
         bad = int(0)
         for i in range(n_drop):
-            f = beta * history_force(b, i, pos_pred[b, i], pos_pred, hist, n + 1, q, 0)
-            acc = (f - vel_pred[b, i]) * inv_kappa
+            f = beta[i] * history_force(b, i, pos_pred[b, i], pos_pred, hist, n + 1, q)
+            acc = (f - vel_pred[b, i]) * (wp.float64(1.0) / kappa[i])
             v_new = vel[b, i] + half_dt * (force0[b, i] + acc)
             pos[b, i] = pos[b, i] + half_dt * (vel[b, i] + vel_pred[b, i])
             vel[b, i] = v_new
@@ -276,13 +292,13 @@ def evaluate_force(
     pos: wp.array2d(dtype=wp.vec2d),
     hist: wp.array3d(dtype=wp.vec2d),
     step: int,
-    beta: wp.float64,
+    beta: wp.array(dtype=wp.float64),
     q: HistoryQuadrature,
     force: wp.array2d(dtype=wp.vec2d),
 ):
-    """Wave force F = -beta grad h on every droplet at its position now (absolute step ``step``)."""
+    """Wave force F_i = -beta_i grad h on every droplet at its position now (absolute step ``step``)."""
     b, i = wp.tid()
-    force[b, i] = beta * history_force(b, i, pos[b, i], pos, hist, step, q, 0)
+    force[b, i] = beta[i] * history_force(b, i, pos[b, i], pos, hist, step, q)
 
 
 @wp.kernel
@@ -297,4 +313,4 @@ def evaluate_height(
 ):
     """Wave height h(r) of trajectory b at each of ``points`` now (docs/model.md section 1)."""
     k = wp.tid()
-    out[k] = history_force(b, -1, points[k], pos, hist, step, q, 1)[0]
+    out[k] = history_height(b, -1, points[k], pos, hist, step, q)[0]

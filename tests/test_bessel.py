@@ -40,3 +40,15 @@ def test_j1_over_x_is_regular_at_zero_and_j1_is_odd():
     np.testing.assert_allclose(j1x[1:3], special.j1(x[1:3]) / x[1:3], rtol=1e-12)
     assert j1[3] == -j1[4]
     assert j0[3] == j0[4]
+
+
+def test_generated_kernel_file_equals_its_generator_output():
+    """kernels/bessel.py is what tools/gen_bessel.py writes (no hand edits, no stale fit)."""
+    import importlib.util
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    spec = importlib.util.spec_from_file_location("gen_bessel", root / "tools" / "gen_bessel.py")
+    gen = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(gen)
+    assert gen.render() == (root / "kernels" / "bessel.py").read_text()

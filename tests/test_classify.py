@@ -178,3 +178,56 @@ def test_explain_reports_the_features_behind_a_label():
     assert why["drift"] < SETTLE_DRIFT
     pos, vel = spiralling_in()
     assert explain(pos, vel, sample_dt=DT)[0]["drift"] > SETTLE_DRIFT
+
+
+# --- unequal droplets (docs/model.md section 6): the same classes, centre and lead from the model
+
+
+def unequal_orbit(d, ratio):
+    """Two droplets circling one centre with one angular velocity, their radii (and speeds) in the
+    ratio ``ratio``: the centre is not their midpoint."""
+    r1 = d / (1.0 + ratio)
+    om = V / r1
+    c = _xy(np.cos(om * T), np.sin(om * T))
+    return _pair(r1 * c + 3.0, -ratio * r1 * c + 3.0)
+
+
+def tilted_promenade(d=1.2 * LF, a=0.8, w=0.9, lead=0.3 * 1.2 * LF):
+    """Side by side with a steady lead of one droplet (the straight COM of a symmetric mode whose
+    mirror symmetry the sizes break) and mirror-image sideways strokes."""
+    s = a * np.sin(w * T)
+    return _pair(_xy(V * T + lead / 2, d / 2 + s), _xy(V * T - lead / 2, -d / 2 - s))
+
+
+@pytest.mark.parametrize("ratio", [1.3, 2.0])
+def test_unequal_orbit_about_the_speed_weighted_centre(ratio):
+    pos, vel = unequal_orbit(1.8 * LF, ratio)
+    assert classify(pos, vel, unequal=True)["outcome"][0] == Outcome.ORBIT_LARGE
+    from hom.classify import window_features
+
+    f = window_features(pos, vel, DT, unequal=True)
+    assert f["com_speed_fraction"][0] < 1e-2  # the model's centre is at rest
+    midpoint = window_features(pos, vel, DT)["com_speed_fraction"][0]
+    assert midpoint == pytest.approx((ratio - 1) / (ratio + 1), rel=0.02)  # the midpoint circles
+
+
+def test_strongly_unequal_orbit_needs_the_model_centre():
+    pos, vel = unequal_orbit(1.8 * LF, 2.0)
+    assert classify(pos, vel)["outcome"][0] != Outcome.ORBIT_LARGE  # the midpoint rule fails here
+    assert classify(pos, vel, unequal=True)["outcome"][0] == Outcome.ORBIT_LARGE
+
+
+def test_unequal_promenade_with_a_steady_lead_is_the_symmetric_mode():
+    pos, vel = tilted_promenade()
+    assert classify(pos, vel, unequal=True)["outcome"][0] == Outcome.PROMENADE_SYMMETRIC
+    assert classify(pos, vel)["outcome"][0] == Outcome.PROMENADE_ASYMMETRIC  # equal pairs: a lead breaks it
+    pos, vel = promenade_asymmetric()
+    assert classify(pos, vel, unequal=True)["outcome"][0] == Outcome.PROMENADE_ASYMMETRIC
+
+
+@pytest.mark.parametrize("make", [uncorrelated, promenade_symmetric, chase_straight, chase_circular])
+def test_equal_shapes_keep_their_class_when_called_unequal(make):
+    pos, vel = make()
+    assert classify(pos, vel, unequal=True)["outcome"][0] == classify(pos, vel)["outcome"][0]
+    swapped = classify(pos[:, ::-1], vel[:, ::-1], unequal=True)["outcome"][0]
+    assert swapped == classify(pos, vel, unequal=True)["outcome"][0]

@@ -52,7 +52,8 @@ def test_envelope_bounds_the_engine_partner_force_for_any_heading(heading_deg):
         pair = Ensemble(params, pos, vel, numerics=numerics).force()[:, 0]
         alone = Ensemble(params, pos[:, :1], vel[:, :1], numerics=numerics).force()[:, 0]
         partner = np.linalg.norm(pair - alone, axis=-1)
-        bound = early_stop.partner_envelope(ds, np.full(ds.size, v), params, numerics.history)
+        bound = early_stop.partner_envelope(ds, np.full(ds.size, v), params.beta, params.alpha_hat, params.memory,
+                                            numerics.history)
         assert np.all(partner <= bound)
         if params.alpha_hat == 0.0:
             assert np.max(partner / bound) > 0.6  # without damping the bound is nearly reached

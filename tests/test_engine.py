@@ -221,3 +221,46 @@ def test_in_phase_is_the_default_bitwise(point_c):
     np.testing.assert_array_equal(a.vy.values, b.vy.values)
     with pytest.raises(ParameterError, match="phase"):
         simulate(point_c, pos[None], vel[None], t_end=1.0, phase=[1.0, 0.5])
+
+
+def _unequal_pair():
+    from hom.params import droplets_from_bath, from_bath
+
+    small = from_bath(diameter_mm=0.6, gamma_ratio=0.88, drag=0.17)
+    big = from_bath(diameter_mm=0.72, gamma_ratio=0.88, drag=0.17)
+    return droplets_from_bath([small, big])
+
+
+def test_unequal_droplets_match_the_numpy_reference():
+    """Per-droplet kappa and per-pair beta (droplets of 0.6 and 0.72 mm) against hom.reference."""
+    drops = _unequal_pair()
+    assert drops.beta[0][1] != drops.beta[1][1] and drops.kappa[0] != drops.kappa[1]
+    pos, vel = nominal_launch(3.0, list(drops.speeds), r1=8.0)
+    pos, vel = pos[None], vel[None]
+    dt, window = 1 / 32, 10.0
+    ref = ReferenceWalkers(drops.kappa, drops.beta, drops.alpha_hat, drops.memory, pos, vel, dt=dt, window=window)
+    r, v = ref.run(320)
+    ds = simulate(drops, pos, vel, t_end=10.0, dt=dt, history=window, tiers="brute", bessel="exact", threads=1)
+    assert np.max(np.abs(_final(ds) - r)) <= 1e-8
+    vel_hom = np.stack([ds.vx.isel(time=-1).values, ds.vy.isel(time=-1).values], -1)
+    assert np.max(np.abs(vel_hom - v)) <= 1e-8
+    assert np.max(np.abs(r - (pos + vel * 10.0))) > 0.5  # they interacted
+    # the exchanged roles: the big droplet's wave pushes harder than the small one's
+    assert drops.beta[0][1] > drops.beta[0][0] and drops.beta[1][0] < drops.beta[1][1]
+
+
+def test_each_unequal_droplet_walks_alone_at_its_own_free_speed():
+    drops = _unequal_pair()
+    for i in range(2):
+        pos, vel = nominal_launch(0.0, drops.speeds[i], r1=500.0)
+        ds = simulate(drops.own(i), pos[:1][None], vel[:1][None], t_end=8.0, record_every=8.0)
+        speed = np.hypot(ds.vx.values[0, 0, -1], ds.vy.values[0, 0, -1])
+        assert speed == pytest.approx(drops.speeds[i], rel=2e-3)
+
+
+def test_equal_droplets_given_per_droplet_are_bitwise_the_same(point_c):
+    pos, vel = nominal_launch(1.0, point_c.speed, r1=8.0)
+    a = simulate(point_c, pos[None], vel[None], t_end=4.0, threads=1)
+    b = simulate(point_c.per_droplet(2), pos[None], vel[None], t_end=4.0, threads=1)
+    np.testing.assert_array_equal(a.x.values, b.x.values)
+    np.testing.assert_array_equal(a.vy.values, b.vy.values)

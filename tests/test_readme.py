@@ -19,7 +19,7 @@ def test_readme_starts_with_the_two_commands():
 
 
 def test_no_file_points_outside_the_project():
-    """The project is self-contained: its model document is docs/model.md (issue 10)."""
+    """The project is self-contained: its model document is docs/model.md."""
     import subprocess
 
     root = Path(__file__).resolve().parents[1]

@@ -316,13 +316,14 @@ def test_shipped_paper_dataset_reruns_and_has_the_papers_distances(label):
 
 def test_every_units_attribute_parses_as_udunits(tiny_run):
     """cf-xarray's UDUNITS registry (pint) reads every units attribute of a fresh dataset."""
+    import pint
     from cf_xarray.units import units as udunits
 
     ds = open_sweep(tiny_run)
     for name in list(ds.data_vars) + list(ds.coords):
         if "units" in ds[name].attrs:
             udunits.parse_units(ds[name].attrs["units"])  # raises on a non-UDUNITS string
-    with pytest.raises(Exception):
+    with pytest.raises(pint.errors.UndefinedUnitError):
         udunits.parse_units("1/k_F")  # the check can fail: the old model-unit strings do not parse
 
 

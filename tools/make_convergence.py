@@ -1,6 +1,6 @@
 """Write the convergence configs of data/convergence/ (README, Numerics): points C and F with the
 presets' constants, 40 realisations x 19 tau, paired (one seed), varying one setting at a time:
-the quadrature tolerance (issue 11: the loosest tol that changes no class probability beyond
+the quadrature tolerance (the loosest tol that changes no class probability beyond
 its error becomes the default) and the time step.
 
     python tools/make_convergence.py     # then run each: python -m hom.sweep data/convergence/NAME.toml

@@ -23,6 +23,7 @@ PRESETS = pathlib.Path(__file__).resolve().parents[1] / "data" / "presets"
 TAU = ["[tau]", "start = 0.0", "stop = 2.864788975654116   # 18 / 2 pi lambda_F", "count = 19", ""]
 DIAMETERS = (0.6, 0.7, 0.8, 0.9, 1.0)
 TARGET_BETAS = (3.5, 7.0, 14.0)
+DIAMETER_RATIOS = (1.0, 1.01, 1.02, 1.05, 1.1, 1.2)
 PARALLEL_KAPPA = np.round(np.linspace(0.2, 1.8, 20), 4).tolist()
 PARALLEL_BETA = np.round(np.linspace(2.5, 24.0, 20), 4).tolist()
 
@@ -91,6 +92,19 @@ def main(coarse_path, final_path):
                      'title = "hom: point C against the crossing angle"', "seed = 1", "",
                      *point_block("C", "C", drags["C"], a_A), *TAU,
                      "[launch]", "angle_deg = [60.0, 75.0, 90.0, 105.0, 120.0, 135.0, 150.0]", "", *run_block(30)])
+    dist = ["# Distinguishable droplets (docs/model.md section 1.1): the paper's points C (orbits) and F",
+            "# (symmetric promenading, circular chasers) with droplet 2 larger than droplet 1 by d2/d1; droplet 1",
+            "# keeps the paper's diameter. d2/d1 = 1 is the paper's pair (the same runs as data/paper.nc).", why,
+            'title = "hom: distinguishable droplets, d2/d1 at points C and F"', "seed = 1", ""]
+    for letter in ("C", "F"):
+        pt = PAPER_POINTS[letter]
+        for ratio in DIAMETER_RATIOS:
+            d1 = pt["diameter_mm"]
+            size = f"{d1}" if ratio == 1.0 else f"[{d1}, {round(d1 * ratio, 6)}]"
+            dist += ["[[points]]", f'name = "{letter} d2/d1={ratio:g}"', f"diameter_mm = {size}",
+                     f"gamma_ratio = {pt['gamma_ratio']}", f"drag = {drags[letter]}", f"a_A = {a_A!r}",
+                     'alpha_model = "growth_rate"', ""]
+    write("distinguishability", dist + TAU + run_block(30))
     lines = ["# Points along the paper's bath curves for its parameter-space figure (beta-kappa plane):",
              f"# C in {{0.17, 0.33}}, d = 0.6 ... 1.0 mm, at the Gamma where beta = {', '.join(f'{b:g}' for b in TARGET_BETAS)}.",
              why, "# 30 realisations per tau (a 20 % marker is 6 runs).",
