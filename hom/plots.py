@@ -14,6 +14,7 @@ from hom.cf import LAMBDA_F
 
 from hom.analysis import (CLASSES, PROMENADE_TAIL, TAU_MAX_PAPER, classes_seen, comoving_offsets, dip_table,
                           probabilities, tail, unbinding_grid)
+from hom.distinguish import DIP_FOLLOW, follow_dips, mismatch_points
 
 
 #: Line styles of the paper's dip figure: promenading red, orbiting green, chasing blue.
@@ -332,5 +333,47 @@ def angle_figure(ds, *, point: int = 0):
     return fig
 
 
+def distinguishability_figure(ds, letters=("C", "F"), *, out_of_phase=None):
+    """Top: P(uncorrelated | tau) at each d2/d1 (darker: larger mismatch), one panel per paper
+    point; bottom: each equal-pair dip's visibility against d2/d1 (:func:`hom.distinguish.follow_dips`),
+    with the out-of-phase pair's visibility of the nearest dip beside it (open marker at the right)."""
+    from matplotlib import cm
+
+    fig, axes = plt.subplots(2, len(letters), figsize=(4.6 * len(letters), 6.4), squeeze=False)
+    prob = probabilities(ds)
+    tau = ds.tau.values
+    for col, letter in enumerate(letters):
+        top, bottom = axes[0, col], axes[1, col]
+        points = mismatch_points(ds, letter)
+        colours = cm.viridis(np.linspace(0.0, 0.85, len(points)))
+        for (ratio, k), colour in zip(points, colours):
+            p = prob.isel(point=k).probability.sel(outcome_class="uncorrelated")
+            top.plot(tau, p, "-", color=colour, lw=2.2 if ratio == 1.0 else 1.2, label=f"d2/d1 = {ratio:g}")
+        top.set_ylim(-0.05, 1.05)
+        top.set_title(f"point {letter}: P(uncorrelated)", fontsize=9)
+        top.set_xlabel("τ (λ_F)")
+        rows = follow_dips(ds, letter)
+        ratios = sorted({r["ratio"] for r in rows})
+        for dip in sorted({r["dip"] for r in rows}):
+            sel = [r for r in rows if r["dip"] == dip]
+            line, = bottom.plot([r["ratio"] for r in sel], [r["visibility"] for r in sel], "o-", ms=4,
+                                label=f"dip at τ = {dip:.2f}")
+            if out_of_phase is not None and letter in [str(n) for n in out_of_phase.point_name.values]:
+                k = [str(n) for n in out_of_phase.point_name.values].index(letter)
+                d = [x for x in dip_table(out_of_phase.isel(point=[k])) if x["depth"] > 0]
+                near = min(d, key=lambda x: abs(x["tau"] - dip)) if d else None
+                vis = near["visibility"] if near and abs(near["tau"] - dip) <= DIP_FOLLOW else 0.0
+                bottom.plot([max(ratios) * 1.04], [vis], "o", mfc="none", color=line.get_color())
+        bottom.axhline(0.5, color="0.6", lw=0.8, ls=":")
+        bottom.set_ylim(-0.05, 1.05)
+        bottom.set_xlabel("d2/d1 (open markers at the right: out of phase, equal droplets)")
+        bottom.set_ylabel("visibility")
+        bottom.legend(fontsize=7)
+        top.legend(fontsize=6)
+    fig.tight_layout()
+    return fig
+
+
 __all__ = ["dip_figure", "trajectory_figure", "parameter_space_figure", "wavefield_figure",
-           "phase_figure", "angle_figure", "calibration_score_figure", "candidate_dips_figure"]
+           "phase_figure", "angle_figure", "calibration_score_figure", "candidate_dips_figure",
+           "distinguishability_figure"]

@@ -97,3 +97,19 @@ def test_held_out_cases_are_looked_up_at_the_nearest_tau():
     assert small["count"] == 4 and small["appears"] and small["most_frequent"] == "uncorrelated"
     assert small["grid_tau"] == pytest.approx(tau[k])
     assert not rows[(1.99, "orbit_large")]["appears"]
+
+
+def test_follow_dips_tracks_a_fading_dip_through_the_mismatch():
+    from hom.distinguish import follow_dips
+
+    tau = np.linspace(0, 18 / (2 * np.pi), 19)
+    codes = np.zeros((3, 19, 20), dtype=np.int8)
+    codes[0, 6, :16] = Outcome.ORBIT_SMALL  # d2/d1 = 1: a dip of depth 0.8 at tau[6]
+    codes[1, 7, :8] = Outcome.ORBIT_SMALL  # 1.05: shallower, one step over
+    # 1.2: gone
+    ds = _synthetic_sweep(codes).assign_coords(point_name=("point", ["C d2/d1=1", "C d2/d1=1.05", "C d2/d1=1.2"]),
+                                               diameter_ratio=("point", [1.0, 1.05, 1.2]))
+    rows = {r["ratio"]: r for r in follow_dips(ds, "C")}
+    assert rows[1.0]["visibility"] == pytest.approx(0.8) and rows[1.0]["tau"] == pytest.approx(tau[6])
+    assert rows[1.05]["found"] and rows[1.05]["tau"] == pytest.approx(tau[7]) and rows[1.05]["visibility"] == pytest.approx(0.4)
+    assert not rows[1.2]["found"] and rows[1.2]["visibility"] == 0.0

@@ -30,6 +30,7 @@ GRAPH = {name: imports(path) - {name} for name, path in MODULES.items()}
 #: module -> modules it must never import (directly); with no cycles this fixes the direction.
 FORBIDDEN = {
     "hom.analysis": {"hom.engine", "hom.runner", "hom.sweep", "hom.rerun", "hom.device", "hom.plan", "hom.cli"},
+    "hom.distinguish": {"hom.engine", "hom.runner", "hom.sweep", "hom.rerun", "hom.device", "hom.plan"},
     "hom.engine": {"hom.sweep", "hom.runner", "hom.plan", "hom.store", "hom.config", "hom.rerun", "hom.analysis"},
     "hom.classify": {"hom.engine", "hom.device", "hom.runner", "hom.numerics"},
     "hom.plots": {"hom.engine", "hom.runner", "hom.sweep", "hom.rerun", "hom.device", "hom.plan", "hom.store"},

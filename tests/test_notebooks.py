@@ -36,6 +36,8 @@ def small_data(tmp_path_factory):
         "splitter": {**base, "splitter": {"enabled": True, "halfwidth": 0.5}},
         "out_of_phase": {**two_points, "launch": {**base.get("launch", {}), "phase": "out"}},
         "angles": {**base, "launch": {**base.get("launch", {}), "angle_deg": [60.0, 90.0]}},
+        "distinguishability": {**base, "points": [dict(base["points"][0], name="C d2/d1=1"),
+                                                  dict(base["points"][0], name="C d2/d1=1.1", diameter_mm=[0.6, 0.66])]},
         "parallel": {**{k: v for k, v in base.items() if k != "points"}, "experiment": "parallel",
                      "grid": {"kappa": [0.5, 1.0], "beta": [4.0]}, "tau": {"values": [0.0]}},
     }.items():
@@ -52,6 +54,8 @@ def _params_for(name: str, data: dict) -> dict:
         "parameter_space": {"SWEEPS": [data["paper"]], "PARALLEL": data["parallel"]},
         "beam_splitter": {"WITHOUT": data["paper"], "WITH": data["splitter"], "POINT": "C"},
         "calibration": {"DATASET": data["calibration"], "FINE": data["calibration"]},
+        "distinguishability": {"DATASET": data["distinguishability"], "OUT_OF_PHASE": data["out_of_phase"],
+                               "LETTERS": ["C"]},
         "beyond": {"IN_PHASE": data["paper"], "OUT_OF_PHASE": data["out_of_phase"], "ANGLES": data["angles"],
                    "GIF": None},
     }[name]
