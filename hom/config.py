@@ -261,8 +261,8 @@ def resolve(raw: dict) -> SweepConfig:
     if tau["values"] is not None:
         values = []
         for v in tau["values"]:
-            if isinstance(v, bool) or not isinstance(v, _NUM) or not (0.0 <= v <= 15.0):
-                raise ConfigError(f"tau.values: {v!r} is out of range; allowed numbers in [0, 15]")
+            if isinstance(v, bool) or not isinstance(v, _NUM) or not (-15.0 <= v <= 15.0):
+                raise ConfigError(f"tau.values: {v!r} is out of range; allowed numbers in [-15, 15]")
             values.append(float(v))
         tau["resolved"] = values
     else:
@@ -290,7 +290,7 @@ def resolve(raw: dict) -> SweepConfig:
         raise ConfigError(f"classify.window = {cls['window']} is out of range; allowed (0, t_end = {run['t_end']}]")
     if cls["sample_every"] > cls["window"] / 8:
         raise ConfigError(f"classify.sample_every = {cls['sample_every']} is out of range; allowed (0, window/8]")
-    if max(tau["resolved"]) * LAMBDA_F >= launch["r1"]:
+    if max(abs(t) for t in tau["resolved"]) * LAMBDA_F >= launch["r1"]:
         raise ConfigError(f"tau: largest value {max(tau['resolved'])} lambda_F must be below launch.r1 = {launch['r1']} 1/k_F")
     return SweepConfig(data)
 

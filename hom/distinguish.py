@@ -3,10 +3,13 @@ a distinguishability sweep (points named "LETTER d2/d1=r"; docs/model.md section
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import xarray as xr
 
 from hom.analysis import CLASSES, find_dips, probabilities
+from hom.cf import LAMBDA_F
 
 
 #: A dip of d2/d1 = 1 is followed to a dip within this distance [lambda_F] at another mismatch.
@@ -21,20 +24,31 @@ def mismatch_points(ds: xr.Dataset, letter: str) -> list[tuple[float, int]]:
     return sorted(found)
 
 
+def arrival_shift(ds: xr.Dataset, k: int) -> float:
+    """tau shift [lambda_F] that keeps both droplets arriving together at the crossing when
+    droplet 2 walks at V2 and droplet 1 at V1: r1/V1 = (r1 - tau)/V2 gives tau = r1 (1 - V2/V1)."""
+    r1 = json.loads(ds.attrs["config_json"])["launch"]["r1"]
+    v1, v2 = (float(v) for v in ds.droplet_speed.values[k])
+    return r1 * (1.0 - v2 / v1) / LAMBDA_F
+
+
 def follow_dips(ds: xr.Dataset, letter: str, *, min_depth: float = 0.1) -> list[dict]:
     """The dips of the equal pair (d2/d1 = 1) followed through the mismatch.
 
-    For each dip of d2/d1 = 1 (at least ``min_depth`` deep) and each d2/d1: the dip found within
-    DIP_FOLLOW of it (its tau, depth, visibility (P_max - P_min) / P_max and the classes that
-    fill it); where none is found, the visibility at the equal pair's dip position,
-    max(0, 1 - P(tau_dip) / P_max). Rows: dip (its tau at d2/d1 = 1), ratio, tau, visibility,
-    depth, classes, found.
+    A faster droplet 2 arrives earlier, so a dip of the equal pair at tau is looked for at
+    tau + :func:`arrival_shift` (equal arrival times). For each dip of d2/d1 = 1 (at least
+    ``min_depth`` deep) and each d2/d1: the dip found within DIP_FOLLOW of that place (its
+    tau, depth, visibility (P_max - P_min) / P_max and the classes that fill it); where none is
+    found, the visibility there, max(0, 1 - P / P_max); NaN when that place is off the tau
+    grid. Rows: dip (its tau at d2/d1 = 1), ratio, expected (tau), tau, visibility, depth,
+    classes, found.
     """
     prob = probabilities(ds)
     bound = [c for c in CLASSES if c not in ("uncorrelated", "unresolved")]
     tau = ds.tau.values
-    curves = {}
+    curves, shifts = {}, {}
     for ratio, k in mismatch_points(ds, letter):
+        shifts[ratio] = arrival_shift(ds, k)
         pk = prob.isel(point=k)
         p_unc = pk.probability.sel(outcome_class="uncorrelated").values
         dips = find_dips(tau, p_unc, error=pk.error.sel(outcome_class="uncorrelated").values, min_depth=min_depth,
@@ -45,15 +59,18 @@ def follow_dips(ds: xr.Dataset, letter: str, *, min_depth: float = 0.1) -> list[
     rows = []
     for ref in curves[1.0][1]:
         for ratio, (p_unc, dips) in curves.items():
-            near = [d for d in dips if abs(d["tau"] - ref["tau"]) <= DIP_FOLLOW]
+            expected = ref["tau"] + shifts[ratio]
+            near = [d for d in dips if abs(d["tau"] - expected) <= DIP_FOLLOW]
+            row = {"dip": ref["tau"], "ratio": ratio, "expected": expected}
             if near:
                 d = max(near, key=lambda d: d["depth"])
-                rows.append({"dip": ref["tau"], "ratio": ratio, "tau": d["tau"], "visibility": d["visibility"],
-                             "depth": d["depth"], "classes": d["classes"], "found": True})
-            else:
+                row.update(tau=d["tau"], visibility=d["visibility"], depth=d["depth"], classes=d["classes"], found=True)
+            elif tau.min() - DIP_FOLLOW <= expected <= tau.max() + DIP_FOLLOW:
                 p_max = float(np.nanmax(p_unc))
-                at = float(p_unc[int(np.argmin(np.abs(tau - ref["tau"])))])
+                at = float(p_unc[int(np.argmin(np.abs(tau - expected)))])
                 vis = max(0.0, 1.0 - at / p_max) if p_max > 0 else 0.0
-                rows.append({"dip": ref["tau"], "ratio": ratio, "tau": ref["tau"], "visibility": vis,
-                             "depth": p_max * vis, "classes": [], "found": False})
+                row.update(tau=expected, visibility=vis, depth=p_max * vis, classes=[], found=False)
+            else:
+                row.update(tau=expected, visibility=np.nan, depth=np.nan, classes=[], found=False)
+            rows.append(row)
     return rows

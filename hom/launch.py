@@ -42,8 +42,8 @@ def _column(value):
 def nominal_launch(tau: float, speed, *, r1: float = R1, angle_deg: float = ANGLE_DEG):
     """Positions and velocities [droplet, 2] without jitter for path difference tau [1/k_F];
     speed [1/(k_F T_F M_e)]: one number, or one per droplet."""
-    if not (0.0 <= tau < r1):
-        raise ParameterError(f"tau = {tau:g} is out of range; allowed [0, r1 = {r1:g})")
+    if not (-r1 < tau < r1):
+        raise ParameterError(f"tau = {tau:g} is out of range; allowed (-r1, r1) = ({-r1:g}, {r1:g})")
     if not (0.0 < angle_deg < 180.0):
         raise ParameterError(f"angle_deg = {angle_deg:g} is out of range; allowed (0, 180)")
     half = math.radians(angle_deg) / 2.0

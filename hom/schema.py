@@ -44,10 +44,11 @@ SCHEMA: dict[str, dict[str, Key]] = {
                           "parallel: two walkers side by side (unbinding test)", choices=("hom", "parallel")),
     },
     "tau": {
-        "start": Key(_NUM, 0.0, "lambda_F", "[0, 15]", "first path difference", 0.0, 15.0),
-        "stop": Key(_NUM, launch.TAU_MAX, "lambda_F", "[0, 15]", "last path difference (inclusive)", 0.0, 15.0),
+        "start": Key(_NUM, 0.0, "lambda_F", "[-15, 15]", "first path difference r1 - r2 (negative: droplet 2 "
+                     "starts farther out)", -15.0, 15.0),
+        "stop": Key(_NUM, launch.TAU_MAX, "lambda_F", "[-15, 15]", "last path difference (inclusive)", -15.0, 15.0),
         "count": Key(int, launch.TAU_COUNT, "", "[1, 10000]", "number of path differences", 1, 10000),
-        "values": Key(list, None, "lambda_F", "list of numbers in [0, 15]", "explicit path differences "
+        "values": Key(list, None, "lambda_F", "list of numbers in [-15, 15]", "explicit path differences "
                       "(replaces start/stop/count)"),
     },
     "run": {

@@ -107,9 +107,24 @@ def test_follow_dips_tracks_a_fading_dip_through_the_mismatch():
     codes[0, 6, :16] = Outcome.ORBIT_SMALL  # d2/d1 = 1: a dip of depth 0.8 at tau[6]
     codes[1, 7, :8] = Outcome.ORBIT_SMALL  # 1.05: shallower, one step over
     # 1.2: gone
+    import json
+
     ds = _synthetic_sweep(codes).assign_coords(point_name=("point", ["C d2/d1=1", "C d2/d1=1.05", "C d2/d1=1.2"]),
-                                               diameter_ratio=("point", [1.0, 1.05, 1.2]))
+                                               diameter_ratio=("point", [1.0, 1.05, 1.2]),
+                                               droplet_speed=(("point", "droplet"), [[1.0, 1.0]] * 3))
+    ds.attrs["config_json"] = json.dumps({"launch": {"r1": 100.0}})
     rows = {r["ratio"]: r for r in follow_dips(ds, "C")}
     assert rows[1.0]["visibility"] == pytest.approx(0.8) and rows[1.0]["tau"] == pytest.approx(tau[6])
     assert rows[1.05]["found"] and rows[1.05]["tau"] == pytest.approx(tau[7]) and rows[1.05]["visibility"] == pytest.approx(0.4)
     assert not rows[1.2]["found"] and rows[1.2]["visibility"] == 0.0
+
+
+def test_arrival_shift_keeps_the_arrival_times_equal():
+    import json
+
+    from hom.distinguish import arrival_shift
+
+    ds = xr.Dataset(coords={"droplet_speed": (("point", "droplet"), [[1.0, 1.1]])})
+    ds.attrs["config_json"] = json.dumps({"launch": {"r1": 100.0}})
+    tau = arrival_shift(ds, 0) * 2 * np.pi  # [1/k_F]
+    assert 100.0 / 1.0 == pytest.approx((100.0 - tau) / 1.1)

@@ -77,7 +77,7 @@ def test_notebook_runs_on_small_data(path, small_data):
 
 def test_every_notebook_has_a_test():
     assert {p.stem for p in NOTEBOOKS} == {"dips", "trajectories", "parameter_space", "beam_splitter", "calibration",
-                                           "beyond"}
+                                           "beyond", "distinguishability"}
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])

@@ -94,7 +94,7 @@ def main(coarse_path, final_path):
                      "[launch]", "angle_deg = [60.0, 75.0, 90.0, 105.0, 120.0, 135.0, 150.0]", "", *run_block(30)])
     dist = ["# Distinguishable droplets (docs/model.md section 1.1): the paper's points C (orbits) and F",
             "# (symmetric promenading, circular chasers) with droplet 2 larger than droplet 1 by d2/d1; droplet 1",
-            "# keeps the paper's diameter. d2/d1 = 1 is the paper's pair (the same runs as data/paper.nc).", why,
+            "# keeps the paper's diameter. d2/d1 = 1 is the paper's pair.", why,
             'title = "hom: distinguishable droplets, d2/d1 at points C and F"', "seed = 1", ""]
     for letter in ("C", "F"):
         pt = PAPER_POINTS[letter]
@@ -104,7 +104,10 @@ def main(coarse_path, final_path):
             dist += ["[[points]]", f'name = "{letter} d2/d1={ratio:g}"', f"diameter_mm = {size}",
                      f"gamma_ratio = {pt['gamma_ratio']}", f"drag = {drags[letter]}", f"a_A = {a_A!r}",
                      'alpha_model = "growth_rate"', ""]
-    write("distinguishability", dist + TAU + run_block(30))
+    write("distinguishability", dist + ["[tau]  # the paper's 19 tau and as many below zero (droplet 2 starting farther out),",
+                                        "# where a faster droplet 2 meets droplet 1 at the crossing",
+                                        "start = -2.864788975654116", "stop = 2.864788975654116", "count = 37", ""]
+          + run_block(30))
     lines = ["# Points along the paper's bath curves for its parameter-space figure (beta-kappa plane):",
              f"# C in {{0.17, 0.33}}, d = 0.6 ... 1.0 mm, at the Gamma where beta = {', '.join(f'{b:g}' for b in TARGET_BETAS)}.",
              why, "# 30 realisations per tau (a 20 % marker is 6 runs).",
