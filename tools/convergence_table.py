@@ -7,23 +7,11 @@ many of the runs' outcomes differ.
 
 import pathlib
 
-import numpy as np
-
 import hom.analysis as analysis
 
 ROOT = pathlib.Path(__file__).resolve().parents[1] / "data" / "convergence"
 COMPARISONS = [("tol 2e-7 -> 1e-6", "tol2e-7", "tol1e-6"), ("tol 2e-7 -> 1e-5", "tol2e-7", "tol1e-5"),
                ("tol 2e-7 -> 1e-4", "tol2e-7", "tol1e-4"), ("dt 1/16 -> 1/32", "tol2e-7", "dt32")]
-
-
-def compare(a, b):
-    pa, pb = analysis.probabilities(a), analysis.probabilities(b)
-    dp = np.abs(pa.probability - pb.probability).values
-    sigma = np.sqrt(pa.error**2 + pb.error**2).values
-    with np.errstate(invalid="ignore", divide="ignore"):
-        ratio = np.where(sigma > 0, dp / sigma, np.nan)
-    differ = int((a.outcome.values != b.outcome.values).sum())
-    return float(np.nanmax(dp)), float(np.nanmax(ratio)) if np.isfinite(ratio).any() else 0.0, differ, a.outcome.size
 
 
 def main():
@@ -33,8 +21,9 @@ def main():
         for letter in ("C", "F"):
             a = analysis.open_sweep(ROOT / f"{letter}_{base}.nc")
             b = analysis.open_sweep(ROOT / f"{letter}_{other}.nc")
-            dp, r, differ, n = compare(a, b)
-            print(f"| {label} | {letter} | {dp:.3f} | {r:.2f} | {differ} of {n} |")
+            c = analysis.compare_sweeps(a, b)
+            print(f"| {label} | {letter} | {c['max_abs_dp']:.3f} | {c['max_dp_over_sigma']:.2f} | "
+                  f"{c['outcomes_differ']} of {c['runs']} |")
 
 
 if __name__ == "__main__":

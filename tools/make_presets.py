@@ -108,6 +108,18 @@ def main(coarse_path, final_path):
                                         "# where a faster droplet 2 meets droplet 1 at the crossing",
                                         "start = -2.864788975654116", "stop = 2.864788975654116", "count = 37", ""]
           + run_block(30))
+    wide = ["# Distinguishable droplets far apart in size: C and F at d2/d1 = 1.1 and 1.2 over a wide tau range",
+            "# (down to -12 lambda_F), where equal arrival times put the dips of the equal pair (hom.distinguish).", why,
+            'title = "hom: distinguishable droplets, d2/d1 = 1.1 and 1.2 over a wide tau range"', "seed = 1", ""]
+    for letter in ("C", "F"):
+        pt = PAPER_POINTS[letter]
+        for ratio in (1.1, 1.2):
+            d1 = pt["diameter_mm"]
+            wide += ["[[points]]", f'name = "{letter} d2/d1={ratio:g}"', f"diameter_mm = [{d1}, {round(d1 * ratio, 6)}]",
+                     f"gamma_ratio = {pt['gamma_ratio']}", f"drag = {drags[letter]}", f"a_A = {a_A!r}",
+                     'alpha_model = "growth_rate"', ""]
+    write("distinguishability_wide", wide + ["[tau]", "start = -12.095775", "stop = 2.864789", "count = 48", ""]
+          + run_block(20, 20))
     lines = ["# Points along the paper's bath curves for its parameter-space figure (beta-kappa plane):",
              f"# C in {{0.17, 0.33}}, d = 0.6 ... 1.0 mm, at the Gamma where beta = {', '.join(f'{b:g}' for b in TARGET_BETAS)}.",
              why, "# 30 realisations per tau (a 20 % marker is 6 runs).",
