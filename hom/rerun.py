@@ -17,6 +17,7 @@ from hom.cf import LAMBDA_F
 from hom.config import SweepConfig, resolve
 from hom.engine import Ensemble
 from hom.errors import ParameterError
+from hom.params import DropletParams
 from hom.plan import (Chunk, chunk_launch, phase_signs, point_params, record_marks, run_numerics,
                       splitter_halfwidth)
 from hom.runner import run_chunk
@@ -198,11 +199,26 @@ def explain_report(ds: xr.Dataset, *, point: str | None = None) -> dict:
         return out
 
     report = {"runs": int(codes.size), "unresolved": [], "tally": {}, "promenading": {}}
+    cfg = resolve(config_of(ds)["raw"])
+    unequal = [isinstance(point_params(cfg, k), DropletParams) for k in range(len(names))]
+
+    def explained(cases):
+        """classify.explain of the cases, each with its point's rules (equal or unequal droplets)."""
+        pos, vel, sdt = classifier_windows(ds, cases)
+        flags = np.array([unequal[c[0]] for c in cases])
+        out = [None] * len(cases)
+        for flag in (False, True):
+            sel = np.flatnonzero(flags == flag)
+            if sel.size:
+                for k, why in zip(sel, classify.explain(pos[sel], vel[sel], sample_dt=sdt, unequal=flag)):
+                    out[k] = why
+        return out, pos, vel, sdt, flags
+
     unresolved = runs(codes == classify.Outcome.UNRESOLVED)
     if unresolved:
-        pos, vel, sdt = classifier_windows(ds, unresolved)
+        whys = explained(unresolved)[0]
         tally = collections.Counter()
-        for idx, why in zip(unresolved, classify.explain(pos, vel, sample_dt=sdt)):
+        for idx, why in zip(unresolved, whys):
             text = "diverged" if ds.status.values[idx] else reason(why)
             tally[f"{names[idx[0]]}: {text.split(' (')[0]}"] += 1
             report["unresolved"].append({**label(idx), "reason": text, "halves": [why["first_half"]["label"],
@@ -211,14 +227,24 @@ def explain_report(ds: xr.Dataset, *, point: str | None = None) -> dict:
         report["tally"] = dict(sorted(tally.items()))
     prom = runs((codes == classify.Outcome.PROMENADE_SYMMETRIC) | (codes == classify.Outcome.PROMENADE_ASYMMETRIC))
     if prom:
-        pos, vel, sdt = classifier_windows(ds, prom)
-        f = classify.window_features(pos, vel, sdt)
+        _, pos, vel, sdt, flags = explained(prom)
+        f = {key: np.empty(len(prom)) for key in ("com_line_deviation", "lead", "d_mean")}
+        for flag in (False, True):
+            sel = np.flatnonzero(flags == flag)
+            if sel.size:
+                part = classify.window_features(pos[sel], vel[sel], sdt, unequal=flag)
+                for key in f:
+                    f[key][sel] = part[key]
         base = classify.STRAIGHT_COM_FRACTION
         split = {}
         for factor in (0.5, 1.0, 2.0):
             classify.STRAIGHT_COM_FRACTION = base * factor
             try:
-                out = classify.classify(pos, vel, sample_dt=sdt)["outcome"]
+                out = np.empty(len(prom), dtype=np.int8)
+                for flag in (False, True):
+                    sel = np.flatnonzero(flags == flag)
+                    if sel.size:
+                        out[sel] = classify.classify(pos[sel], vel[sel], sample_dt=sdt, unequal=flag)["outcome"]
             finally:
                 classify.STRAIGHT_COM_FRACTION = base
             sym = int((out == classify.Outcome.PROMENADE_SYMMETRIC).sum())

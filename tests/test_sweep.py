@@ -473,3 +473,31 @@ def test_batched_launches_equal_chunk_by_chunk(tiny_run, tmp_path):
     single = open_sweep(tiny_run)
     for name in single.data_vars:
         np.testing.assert_array_equal(batched[name].values, single[name].values)
+
+
+def test_hom_command_subcommands(tiny_run, capsys):
+    from hom import cli
+
+    assert cli.main(["summary", str(tiny_run)]) == 0
+    assert "tau/lambda_F" in capsys.readouterr().out
+    assert cli.main(["compare", str(tiny_run), str(tiny_run), "--strict"]) == 0
+    assert '"outcomes_differ": 0' in capsys.readouterr().out
+    assert cli.main(["explain", str(tiny_run)]) == 0
+    assert "unresolved of 4 runs" in capsys.readouterr().out
+    assert cli.main(["summary", str(tiny_run) + ".missing"]) == 2
+    assert capsys.readouterr().err.count("\n") == 1
+    with pytest.raises(SystemExit) as exit_:
+        cli.main(["sweep", "--help"])
+    assert exit_.value.code == 0 and "(default:" in capsys.readouterr().out
+
+
+def test_explain_uses_the_unequal_rules_for_unequal_points(tmp_path):
+    from hom.rerun import explain_report
+
+    raw = load_preset("tiny").data["raw"]
+    raw = {**raw, "points": [dict(raw["points"][0], name="C d2/d1=1.1", diameter_mm=[0.6, 0.66])]}
+    from hom.config import resolve
+
+    ds = open_sweep(sweep.run_sweep(resolve(raw), tmp_path / "uneq.nc", progress=False))
+    report = explain_report(ds)
+    assert report["runs"] == 4 and len(report["unresolved"]) == int((ds.outcome.values == 7).sum())
