@@ -15,7 +15,7 @@ import xarray as xr
 from hom import classify
 from hom.cf import LAMBDA_F
 from hom.config import SweepConfig, resolve
-from hom.engine import Ensemble
+from hom.engine import Ensemble, run_batch
 from hom.errors import ParameterError
 from hom.params import DropletParams
 from hom.plan import (Chunk, chunk_launch, phase_signs, point_params, record_marks, run_numerics,
@@ -139,21 +139,25 @@ def record_frames(ds, point: int, tau: int, realisation: int, *, angle: int = -1
 def classifier_windows(ds: xr.Dataset, cases):
     """Rerun the given runs (index tuples (point, tau, realisation), or (point, angle, tau,
     realisation) on an angle axis) without the early stop and return the classifier's window:
-    pos, vel [n, droplet, time, 2] and the sample step [T_F M_e]."""
+    pos, vel [n, droplet, time, 2] and the sample step [T_F M_e]. The runs of one point are
+    stepped in one batch (every trajectory is independent of its batch, so each is the sweep's)."""
     cfg = resolve(config_of(ds)["raw"])
-    every = cfg.section("classify")["sample_every"]
-    cfg = cfg.with_overrides(output={"save_trajectories": True, "trajectory_every": every},
-                             run={"early_stop": False})
-    _, window, traj = record_marks(cfg)
-    keep = [traj.index(m) for m in window]
-    pos, vel = [], []
-    for case in cases:
-        p, g, t, r = case if len(case) == 4 else (case[0], -1, case[1], case[2])
-        out = run_chunk(cfg.to_json(), Chunk(p, t, r, r + 1, angle=g))
-        pos.append(out["trajectory_position"][:, :, keep])
-        vel.append(out["trajectory_velocity"][:, :, keep])
-    sample_dt = (window[1] - window[0]) * cfg.section("run")["dt"]
-    return np.concatenate(pos), np.concatenate(vel), sample_dt
+    run = cfg.section("run")
+    _, window, _ = record_marks(cfg)
+    cases = [c if len(c) == 4 else (c[0], -1, c[1], c[2]) for c in cases]
+    n_drop = 2
+    pos = np.empty((len(cases), n_drop, len(window), 2))
+    vel = np.empty_like(pos)
+    for point in sorted({c[0] for c in cases}):
+        rows = [k for k, c in enumerate(cases) if c[0] == point]
+        launches = [chunk_launch(cfg, Chunk(p, t, r, r + 1, angle=g)) for p, g, t, r in (cases[k] for k in rows)]
+        p0, v0, flips = (np.concatenate([launch[i] for launch in launches]) for i in range(3))
+        out_pos, out_vel, _ = run_batch(point_params(cfg, point), p0, v0, t_end=run["t_end"], numerics=run_numerics(cfg),
+                                        marks=window, device=run["device"], split_flip=flips, phase=phase_signs(cfg),
+                                        split_halfwidth=splitter_halfwidth(cfg))
+        pos[rows], vel[rows] = out_pos, out_vel
+    sample_dt = (window[1] - window[0]) * run["dt"]
+    return pos, vel, sample_dt
 
 
 def reason(why: dict) -> str:

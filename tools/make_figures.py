@@ -52,6 +52,7 @@ def figures():
     order = [c for c in analysis.CLASSES if c in cases]
     plots.trajectory_figure({c: cases[c] for c in order}).savefig(OUT / "trajectories.png", dpi=110)
     report = rerun.explain_report(paper)
+    print(rerun.explain_text(report))
     stuck, reasons = {}, set()
     for case in report["unresolved"]:
         why = case["reason"].split(" (")[0]
@@ -90,6 +91,10 @@ def figures():
         plots.candidate_dips_figure(final, pairs).savefig(OUT / "calibration_candidates.png", dpi=90)
     if (DATA / "out_of_phase.nc").exists():
         plots.phase_figure(paper, analysis.open_sweep(DATA / "out_of_phase.nc")).savefig(OUT / "phase.png", dpi=110)
+    if (DATA / "distinguishability.nc").exists():
+        oop = analysis.open_sweep(DATA / "out_of_phase.nc") if (DATA / "out_of_phase.nc").exists() else None
+        plots.distinguishability_figure(analysis.open_sweep(DATA / "distinguishability.nc"), out_of_phase=oop).savefig(
+            OUT / "distinguishability.png", dpi=100)
     if (DATA / "angles.nc").exists():
         plots.angle_figure(analysis.open_sweep(DATA / "angles.nc")).savefig(OUT / "angles.png", dpi=110)
 
