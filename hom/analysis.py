@@ -10,6 +10,7 @@ import numpy as np
 import xarray as xr
 
 from hom.classify import Outcome
+from hom.launch import TAU_MAX
 from hom.errors import DatasetError
 from hom.store import config_of, open_sweep
 
@@ -71,7 +72,7 @@ FAMILIES = {
 #: The paper's marker rule: a class "is seen" at a point when its probability exceeds this at
 #: some tau with 0 <= tau <= 18/2pi lambda_F.
 MARKER_THRESHOLD = 0.2
-TAU_MAX_PAPER = 18.0 / (2.0 * np.pi)
+TAU_MAX_PAPER = TAU_MAX  # the paper's tau range [lambda_F] (hom.launch)
 
 
 def _crossing(t0, p0, t1, p1, level):

@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
+from hom.cf import LAMBDA_F
 from hom.device import default_threads, init_warp
 from hom.engine import Ensemble, Numerics
 from hom.launch import hom_launch
@@ -61,7 +62,7 @@ def _launch(n_traj: int):
     bp = from_bath(d_hat=BENCH_D_HAT, gamma_ratio=PAPER_POINTS["C"]["gamma_ratio"], drag=0.17, a_A=math.sqrt(2.0))
     p = bp.params
     # 1 lambda_F path difference; start close to the crossing so the droplets interact
-    pos, vel = hom_launch(2 * np.pi, p.speed, d_hat=bp.d_hat, seed=0, realisations=np.arange(n_traj), aim=False)
+    pos, vel = hom_launch(LAMBDA_F, p.speed, d_hat=bp.d_hat, seed=0, realisations=np.arange(n_traj), aim=False)
     return p, pos * 0.15, vel
 
 

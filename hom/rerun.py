@@ -52,7 +52,7 @@ def resimulate(ds: xr.Dataset, point: int, tau: int, realisation: int, *, every:
 
 
 def wavefield_at(ds: xr.Dataset, point: int, tau: int, realisation: int, *, time: float,
-                 half_width: float = 4 * 2 * np.pi, n: int = 121, angle: int = -1):
+                 half_width: float = 4 * LAMBDA_F, n: int = 121, angle: int = -1):
     """Rerun one realisation to ``time`` and evaluate its wave h(x, y) around the pair.
 
     Returns x, y (1-D grids in 1/k_F, centred on the pair's midpoint), h [len(y), len(x)] and

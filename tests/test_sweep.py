@@ -265,8 +265,9 @@ def test_paper_presets_have_beta_at_least_3():
 
 
 def test_classifier_on_bound_states_found_by_the_engine():
-    # point C (data/paper.nc): small orbits near tau = 0.95 lambda_F (the paper: d ~ 0.8),
-    # large orbits near tau = 2.23 lambda_F (the paper: d ~ 1.8)
+    """Point C: the classes at these two tau were produced by the code itself (data/paper.nc,
+    commit 3191c61: small orbits near tau = 0.95 lambda_F, large orbits near 2.2); what is
+    checked against independent numbers is their size, the paper's d ~ 0.8 and 1.8 lambda_F."""
     from hom.classify import Outcome
 
     cfg = load_preset("quick").with_overrides(tau={"values": [0.9549, 2.2282]}, run={"realisations": 3},
