@@ -45,19 +45,22 @@ def _encounter(p):
     return pos[None], vel[None]
 
 
-def test_matches_plain_numpy_reference(point_c):
-    p = point_c
-    pos, vel = _encounter(p)
+def _against_reference(params, kappa, beta, pos, vel):
+    """hom's brute-force path and hom.reference over 10 time units: positions and velocities
+    within 1e-8, and the droplets interacted (not straight lines)."""
     dt, window = 1 / 32, 10.0
-    ref = ReferenceWalkers(p.kappa, p.beta, p.alpha_hat, p.memory, pos, vel, dt=dt, window=window)
+    ref = ReferenceWalkers(kappa, beta, params.alpha_hat, params.memory, pos, vel, dt=dt, window=window)
     r, v = ref.run(320)
-    ds = simulate(p, pos, vel, t_end=10.0, dt=dt, history=window, tiers="brute", bessel="exact", threads=1)
+    ds = simulate(params, pos, vel, t_end=10.0, dt=dt, history=window, tiers="brute", bessel="exact", threads=1)
     assert np.max(np.abs(_final(ds) - r)) <= 1e-8
     vel_hom = np.stack([ds.vx.isel(time=-1).values, ds.vy.isel(time=-1).values], -1)
     assert np.max(np.abs(vel_hom - v)) <= 1e-8
-    # and the droplets really did interact: not straight lines
-    straight = pos + vel * 10.0
-    assert np.max(np.abs(r - straight)) > 0.5
+    assert np.max(np.abs(r - (pos + vel * 10.0))) > 0.5
+
+
+def test_matches_plain_numpy_reference(point_c):
+    pos, vel = _encounter(point_c)
+    _against_reference(point_c, point_c.kappa, point_c.beta, pos, vel)
 
 
 def test_second_order_convergence_in_dt(point_c):
@@ -236,15 +239,7 @@ def test_unequal_droplets_match_the_numpy_reference():
     drops = _unequal_pair()
     assert drops.beta[0][1] != drops.beta[1][1] and drops.kappa[0] != drops.kappa[1]
     pos, vel = nominal_launch(3.0, list(drops.speeds), r1=8.0)
-    pos, vel = pos[None], vel[None]
-    dt, window = 1 / 32, 10.0
-    ref = ReferenceWalkers(drops.kappa, drops.beta, drops.alpha_hat, drops.memory, pos, vel, dt=dt, window=window)
-    r, v = ref.run(320)
-    ds = simulate(drops, pos, vel, t_end=10.0, dt=dt, history=window, tiers="brute", bessel="exact", threads=1)
-    assert np.max(np.abs(_final(ds) - r)) <= 1e-8
-    vel_hom = np.stack([ds.vx.isel(time=-1).values, ds.vy.isel(time=-1).values], -1)
-    assert np.max(np.abs(vel_hom - v)) <= 1e-8
-    assert np.max(np.abs(r - (pos + vel * 10.0))) > 0.5  # they interacted
+    _against_reference(drops, drops.kappa, drops.beta, pos[None], vel[None])
     # the exchanged roles: the big droplet's wave pushes harder than the small one's
     assert drops.beta[0][1] > drops.beta[0][0] and drops.beta[1][0] < drops.beta[1][1]
 
