@@ -43,6 +43,14 @@ class Chunk:
 
 
 def plan_chunks(cfg: SweepConfig) -> list[Chunk]:
+    """Every chunk of a sweep, point by point (angle by angle), tau by tau.
+
+    Args:
+        cfg: a resolved config.
+    Returns:
+        Chunks of at most output.chunk_size realisations; together they cover every
+        (point[, angle], tau, realisation) once.
+    """
     n_real = cfg.section("run")["realisations"]
     size = cfg.section("output")["chunk_size"]
     angles = range(len(cfg.angles)) if cfg.angles else [-1]

@@ -37,7 +37,11 @@ def resimulate(ds: xr.Dataset, point: int, tau: int, realisation: int, *, every:
                angle: int = -1, full: bool = False):
     """Rerun one realisation of a sweep from its recorded config, keeping the whole trajectory.
 
-    Returns x, y [droplet, time] in 1/k_F and the times (``angle``: index on an angle axis).
+    Args:
+        ds: a sweep dataset; point, tau, realisation (and angle on an angle axis): indices.
+        every: sampling of the returned trajectory [T_F M_e].
+    Returns:
+        x, y [droplet, time] in 1/k_F and the times [time] in T_F M_e.
     Trajectories are independent of the batch they ran in, so this reproduces the sweep's run
     exactly. With ``full`` the whole chunk result of :func:`hom.runner.run_chunk` is returned
     instead (trajectory_position and _velocity [1, droplet, time, 2], outcome, ...) with "times".
@@ -55,8 +59,12 @@ def wavefield_at(ds: xr.Dataset, point: int, tau: int, realisation: int, *, time
                  half_width: float = 4 * LAMBDA_F, n: int = 121, angle: int = -1):
     """Rerun one realisation to ``time`` and evaluate its wave h(x, y) around the pair.
 
-    Returns x, y (1-D grids in 1/k_F, centred on the pair's midpoint), h [len(y), len(x)] and
-    the droplet positions [droplet, 2].
+    Args:
+        ds: a sweep dataset; point, tau, realisation (and angle on an angle axis): indices.
+        time: [T_F M_e]; half_width: half the view [1/k_F]; n: grid points per side.
+    Returns:
+        x, y: 1-D grids [n] in 1/k_F centred on the pair's midpoint; h [n, n] (y, x), the wave in
+        the model's units; the droplet positions [droplet, 2] in 1/k_F.
     """
     cfg = resolve(config_of(ds)["raw"])
     ens = chunk_ensemble(cfg, Chunk(point, tau, realisation, realisation + 1, angle=angle))

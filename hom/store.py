@@ -260,7 +260,13 @@ def provenance(cfg: SweepConfig, *, command: str = "", commit: str | None = None
 
 
 def write_netcdf(ds: xr.Dataset, out: Path) -> None:
-    """Compressed netCDF4, written to a temporary file beside ``out`` and renamed into place."""
+    """Write a Dataset as compressed netCDF4 (text as char arrays), to a temporary file beside
+    ``out`` renamed into place, so a reader never sees half a file.
+
+    Args:
+        ds: the Dataset (:func:`assemble`).
+        out: the file to write; a full disk or a missing folder raises a one-line StorageError.
+    """
     out = Path(out)
     encoding = {name: {"zlib": True, "complevel": 4} for name in ds.data_vars}
     for name, var in ds.variables.items():  # text as fixed-width char arrays: any CF reader takes them
