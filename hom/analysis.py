@@ -65,7 +65,7 @@ def probabilities(ds: xr.Dataset, *, z: float = 1.0) -> xr.Dataset:
 
 
 FAMILIES = {
-    "promenading": ("promenade_symmetric", "promenade_asymmetric"),
+    "promenading": ("promenade_symmetric", "promenade_asymmetric", "promenade_circular"),
     "orbiting": ("orbit_small", "orbit_large"),
     "chasing": ("chase_circular", "chase_straight"),
 }

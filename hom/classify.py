@@ -71,6 +71,9 @@ class Outcome(enum.IntEnum):
     CHASE_CIRCULAR = 5
     CHASE_STRAIGHT = 6
     UNRESOLVED = 7
+    #: Unequal droplets only: side by side, circling together about a point outside the pair
+    #: (the larger, faster droplet outside). Last, so the codes of equal-droplet datasets keep.
+    PROMENADE_CIRCULAR = 8
 
     @property
     def label(self) -> str:
@@ -80,6 +83,7 @@ class Outcome(enum.IntEnum):
 BOUND = (
     Outcome.PROMENADE_SYMMETRIC,
     Outcome.PROMENADE_ASYMMETRIC,
+    Outcome.PROMENADE_CIRCULAR,
     Outcome.ORBIT_SMALL,
     Outcome.ORBIT_LARGE,
     Outcome.CHASE_CIRCULAR,
@@ -157,8 +161,11 @@ def window_features(pos: np.ndarray, vel: np.ndarray, sample_dt: float, *, unequ
     }
 
 
-def _codes(f: dict[str, np.ndarray]) -> np.ndarray:
-    """Outcome codes from :func:`window_features` (the rules of the module docstring)."""
+def _codes(f: dict[str, np.ndarray], unequal: bool = False) -> np.ndarray:
+    """Outcome codes from :func:`window_features` (the rules of the module docstring). With
+    ``unequal`` a side-by-side pair whose heading turns faster than CIRCULAR_TURN_RATE circles
+    about a point outside it: PROMENADE_CIRCULAR (two equal droplets cannot do this steadily:
+    the outer one would have to be faster)."""
     codes = np.full(len(f["d_mean"]), Outcome.UNRESOLVED, dtype=np.int8)
     growing = f["d_last"] > f["d_first"]
     codes[(f["d_last"] > UNBOUND_SEPARATION) & growing] = Outcome.UNCORRELATED
@@ -172,6 +179,8 @@ def _codes(f: dict[str, np.ndarray]) -> np.ndarray:
         f["lead"] < LEVEL_FRACTION * f["d_mean"])
     codes[side & symmetric] = Outcome.PROMENADE_SYMMETRIC
     codes[side & ~symmetric] = Outcome.PROMENADE_ASYMMETRIC
+    if unequal:
+        codes[side & (f["turn_rate"] > CIRCULAR_TURN_RATE)] = Outcome.PROMENADE_CIRCULAR
     in_line = moving & (f["cos"] > IN_LINE_COS)
     turning = f["turn_rate"] > CIRCULAR_TURN_RATE
     codes[in_line & turning] = Outcome.CHASE_CIRCULAR
@@ -198,7 +207,7 @@ def explain(pos, vel, *, sample_dt: float, unequal: bool = False) -> list[dict]:
     parts = _window_and_halves(np.asarray(pos, dtype=float), np.asarray(vel, dtype=float), sample_dt, unequal)
     out = [{"drift": float(drift)} for drift in parts.pop("drift")]
     for name, f in parts.items():
-        codes = _codes(f)
+        codes = _codes(f, unequal)
         for k in range(len(out)):
             out[k][name] = {"label": Outcome(codes[k]).label, **{key: float(val[k]) for key, val in f.items()}}
     return out
@@ -237,7 +246,7 @@ def classify_batch(pos, vel, *, sample_dt: float, status=None, unequal: bool = F
     if not (np.isfinite(sample_dt) and sample_dt > 0):
         raise ValueError(f"sample_dt = {sample_dt!r} must be a positive time step")
     parts = _window_and_halves(pos, vel, sample_dt, unequal)
-    codes, first, second = (_codes(parts[name]) for name in ("window", "first_half", "second_half"))
+    codes, first, second = (_codes(parts[name], unequal) for name in ("window", "first_half", "second_half"))
     bound = np.isin(codes, [o.value for o in BOUND])
     settled = np.where(bound, (first == second) & (first == codes) & (parts["drift"] < SETTLE_DRIFT),
                        codes == Outcome.UNCORRELATED)

@@ -21,6 +21,7 @@ from hom.distinguish import DIP_FOLLOW, follow_dips, mismatch_points
 CLASS_STYLE = {
     "promenade_symmetric": dict(color="tab:red", ls="-"),
     "promenade_asymmetric": dict(color="tab:red", ls="--"),
+    "promenade_circular": dict(color="tab:red", ls="-."),
     "orbit_small": dict(color="tab:green", ls="-"),
     "orbit_large": dict(color="tab:green", ls="--"),
     "chase_circular": dict(color="tab:blue", ls="-"),

@@ -314,7 +314,8 @@ def open_sweep(path) -> xr.Dataset:
         raise DatasetError(f"{str(path)!r} is not a hom sweep (no {', '.join(missing) or 'outcome flags'})")
     meanings = ds["outcome"].attrs["flag_meanings"].split()
     classes = [o.label for o in Outcome]
-    if meanings != classes:
+    if meanings != classes[: len(meanings)] or len(meanings) < len(classes) - 1:
+        # a file from before the last class was added (promenade_circular) still reads: same codes
         raise DatasetError(f"{str(path)!r}: outcome classes {meanings} differ from this hom's {classes}")
     return ds
 

@@ -231,3 +231,33 @@ def test_equal_shapes_keep_their_class_when_called_unequal(make):
     assert classify(pos, vel, unequal=True)["outcome"][0] == classify(pos, vel)["outcome"][0]
     swapped = classify(pos[:, ::-1], vel[:, ::-1], unequal=True)["outcome"][0]
     assert swapped == classify(pos, vel, unequal=True)["outcome"][0]
+
+
+def circling_pair(r_in=13.5, r_out=20.8, lag=0.2):
+    """Side by side, both circling one point outside the pair with one angular velocity (the
+    outer droplet faster): what unequal droplets do at d2/d1 = 1.2."""
+    om = 1.15 / r_in
+    inner = r_in * _xy(np.cos(om * T), np.sin(om * T))
+    outer = r_out * _xy(np.cos(om * T - lag), np.sin(om * T - lag))
+    return _pair(inner, outer)
+
+
+def test_circling_side_by_side_pair_of_unequal_droplets_has_its_own_class():
+    pos, vel = circling_pair()
+    assert classify(pos, vel, unequal=True)["outcome"][0] == Outcome.PROMENADE_CIRCULAR
+    assert classify(pos[:, ::-1], vel[:, ::-1], unequal=True)["outcome"][0] == Outcome.PROMENADE_CIRCULAR
+    # equal droplets cannot circle side by side steadily: for them the rule is not applied
+    assert classify(pos, vel)["outcome"][0] != Outcome.PROMENADE_CIRCULAR
+    # straight unequal promenaders keep their classes
+    pos, vel = tilted_promenade()
+    assert classify(pos, vel, unequal=True)["outcome"][0] == Outcome.PROMENADE_SYMMETRIC
+
+
+def test_the_new_class_keeps_the_earlier_codes():
+    from hom.classify import flag_attrs
+
+    attrs = flag_attrs()
+    assert attrs["flag_values"].tolist() == list(range(9))
+    assert attrs["flag_meanings"].split()[:8] == ["uncorrelated", "promenade_symmetric", "promenade_asymmetric",
+                                                  "orbit_small", "orbit_large", "chase_circular", "chase_straight",
+                                                  "unresolved"]
