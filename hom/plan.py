@@ -85,10 +85,6 @@ def point_params(cfg: SweepConfig, point: int) -> ModelParams | DropletParams:
     return point_droplets(cfg.points[point])
 
 
-def _unequal(point: dict) -> bool:
-    sizes = point.get("droplet_d_hat")
-    return bool(sizes) and sizes[0] != sizes[1]
-
 
 def run_numerics(cfg: SweepConfig) -> Numerics:
     """The integration settings of a resolved config's [run] section."""
@@ -115,7 +111,7 @@ def chunk_launch(cfg: SweepConfig, chunk: Chunk):
     launch = cfg.section("launch")
     seed = cfg.data["seed"]
     index = np.arange(chunk.start, chunk.stop)
-    unequal = _unequal(point)
+    unequal = isinstance(point_droplets(point), DropletParams)
     speed = point["droplet_speed"] if unequal else point["speed"]  # each droplet at its own free speed
     d_hat = point["droplet_d_hat"] if unequal else point["d_hat"]
     if cfg.data["experiment"] == "parallel":
