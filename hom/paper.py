@@ -29,12 +29,11 @@ PAPER_CLASSES = {
     "E": {"promenade_asymmetric", "orbit_large"},
     "F": {"promenade_symmetric", "chase_circular"},
 }
-#: Dip locations [lambda_F] the paper names in its text, with the half width of the window a
-#: found dip must fall in: A "a single dominant dip ... for 0 < tau <~ 1" (centre 0.5, +-0.5);
+#: Dip locations [lambda_F] the paper names in its text: A "a single dominant dip ... for
+#: 0 < tau <~ 1" (centre 0.5);
 #: B "at tau ~ 0 and tau ~ 1.2"; C "near tau ~ 1" and "near tau ~ 2.2"; D "a single dip near
 #: tau ~ 1.3"; E and F "each have two dips" at unstated positions (None: only their number counts).
 PAPER_DIPS = {"A": [0.5], "B": [0.0, 1.2], "C": [1.0, 2.2], "D": [1.3], "E": [None, None], "F": [None, None]}
-PAPER_DIP_WINDOW = {"A": 0.5}
 #: The paper's trajectory figure (its Fig. 3): eight named cases (point, tau [lambda_F], class).
 #: They are held out of the calibration score and checked afterwards (:func:`held_out_table`).
 PAPER_HELD_OUT = [

@@ -15,12 +15,12 @@ import xarray as xr
 from hom import classify
 from hom.cf import LAMBDA_F
 from hom.config import SweepConfig, resolve
-from hom.engine import Ensemble, run_batch
+from hom.engine import Ensemble
 from hom.errors import ParameterError
 from hom.params import DropletParams
 from hom.plan import (Chunk, chunk_launch, phase_signs, point_params, record_marks, run_numerics,
                       splitter_halfwidth)
-from hom.runner import run_chunk
+from hom.runner import run_chunk, step_chunks
 from hom.store import config_of
 
 
@@ -158,12 +158,8 @@ def classifier_windows(ds: xr.Dataset, cases):
     vel = np.empty_like(pos)
     for point in sorted({c[0] for c in cases}):
         rows = [k for k, c in enumerate(cases) if c[0] == point]
-        launches = [chunk_launch(cfg, Chunk(p, t, r, r + 1, angle=g)) for p, g, t, r in (cases[k] for k in rows)]
-        p0, v0, flips = (np.concatenate([launch[i] for launch in launches]) for i in range(3))
-        out_pos, out_vel, _ = run_batch(point_params(cfg, point), p0, v0, t_end=run["t_end"], numerics=run_numerics(cfg),
-                                        marks=window, device=run["device"], split_flip=flips, phase=phase_signs(cfg),
-                                        split_halfwidth=splitter_halfwidth(cfg))
-        pos[rows], vel[rows] = out_pos, out_vel
+        chunks = [Chunk(p, t, r, r + 1, angle=g) for p, g, t, r in (cases[k] for k in rows)]
+        pos[rows], vel[rows], _, _ = step_chunks(cfg, chunks, window, early_stop=False)
     sample_dt = (window[1] - window[0]) * run["dt"]
     return pos, vel, sample_dt
 

@@ -29,6 +29,19 @@ from hom.store import OutputLock, PartStore, assemble, git_commit, write_netcdf
 GPU_LAUNCH_TRAJECTORIES = 65536
 
 
+def step_chunks(cfg: SweepConfig, chunks: list[Chunk], marks: list[int], *, early_stop: bool,
+                threads: int | None = None):
+    """Step the runs of chunks of one point in one batch with the sweep's launch, numerics, phase
+    and splitter; returns positions, velocities [n, droplet, record, 2] at the absolute steps
+    ``marks``, status [n] and decided_at [n] (T_F M_e, NaN if never stopped)."""
+    run = cfg.section("run")
+    launches = [chunk_launch(cfg, c) for c in chunks]
+    pos0, vel0, flips = (np.concatenate([launch[k] for launch in launches]) for k in range(3))
+    return run_batch(point_params(cfg, chunks[0].point), pos0, vel0, t_end=run["t_end"], numerics=run_numerics(cfg),
+                     marks=marks, device=run["device"], threads=threads, split_flip=flips, early_stop=early_stop,
+                     return_decided=True, phase=phase_signs(cfg), split_halfwidth=splitter_halfwidth(cfg))
+
+
 def run_chunks(config_json: str, chunks: list[Chunk], threads: int | None = None) -> list[dict]:
     """Simulate chunks of one point in one launch and classify each; returns, per chunk, plain
     numpy arrays (picklable, for dask): outcome, separations, settled, status [n], decided_at
@@ -38,13 +51,8 @@ def run_chunks(config_json: str, chunks: list[Chunk], threads: int | None = None
     if len({c.point for c in chunks}) != 1:
         raise ValueError("run_chunks: the chunks of one launch must share their point")
     run = cfg.section("run")
-    launches = [chunk_launch(cfg, c) for c in chunks]
-    pos0, vel0, flips = (np.concatenate([launch[k] for launch in launches]) for k in range(3))
     marks, window, traj = record_marks(cfg)
-    pos, vel, status, decided_at = run_batch(
-        point_params(cfg, chunks[0].point), pos0, vel0, t_end=run["t_end"], numerics=run_numerics(cfg), marks=marks,
-        device=run["device"], threads=threads, split_flip=flips, early_stop=run["early_stop"], return_decided=True,
-        phase=phase_signs(cfg), split_halfwidth=splitter_halfwidth(cfg))
+    pos, vel, status, decided_at = step_chunks(cfg, chunks, marks, early_stop=run["early_stop"], threads=threads)
     unequal = isinstance(point_params(cfg, chunks[0].point), DropletParams)
     index = {m: k for k, m in enumerate(marks)}
     w = [index[m] for m in window]
