@@ -19,7 +19,7 @@ from hom.errors import ParameterError
 from hom.kernels import status as status_codes
 from hom.kernels import walker
 from hom.numerics import (BESSEL_TABLE_SPACING, DEFAULT_BESSEL, DEFAULT_DT, DEFAULT_HISTORY, DEFAULT_TIERS,
-                          DEFAULT_TOL, SPEED_LIMIT_FACTOR, Numerics, bessel_table, record_schedule)
+                          DEFAULT_TOL, SPEED_LIMIT_FACTOR, Numerics, bessel_cubics, record_schedule)
 from hom.params import DropletParams, ModelParams
 from hom.quadrature import HistoryPlan
 
@@ -37,6 +37,10 @@ def coupling(params: ModelParams | DropletParams, phase=None, n_drop: int = 2):
     return signs[:, None] * signs[None, :] * ratio, signs * (beta[0] / beta[0, 0])
 
 
+#: exp(-n / EXP_PER_UNIT) for n up to EXP_PER_UNIT x the cut of kernels/walker.exp_neg4, and one more.
+EXP_TABLE_SIZE = int(walker.EXP_PER_UNIT * walker.EXP_CUT) + 1
+
+
 def quadrature_struct(plan: HistoryPlan, numerics: Numerics, params: ModelParams | DropletParams, device: str,
                       phase=None, n_drop: int = 2):
     """The kernels' :class:`hom.kernels.walker.HistoryQuadrature` for a plan, on ``device``.
@@ -44,19 +48,23 @@ def quadrature_struct(plan: HistoryPlan, numerics: Numerics, params: ModelParams
     phase: bounce sign of each droplet [droplet] (+1 in phase, -1 out of phase; default all +1).
     """
     q = walker.HistoryQuadrature()
-    q.tier_start = wp.array(plan.tier_start, dtype=int, device=device)
-    q.tier_stride = wp.array(plan.tier_stride, dtype=int, device=device)
-    q.n_last = int(plan.n_last)
-    q.corr = wp.array(plan.corr, dtype=wp.float64, device=device)
+    count, lag, weight = plan.residue_terms(lanes=walker.LANES)
+    q.period, q.width = plan.period, lag.shape[1] // walker.LANES
+    q.blocks = wp.array(count // walker.LANES, dtype=int, device=device)
+    q.weight = wp.array(weight.reshape(-1, walker.LANES), dtype=wp.vec4d, device=device)
+    q.damp = wp.array((float(params.alpha_hat) * plan.inv_zeps[lag]).reshape(-1, walker.LANES), dtype=wp.vec4d, device=device)
+    q.lag = wp.array(lag.reshape(-1, walker.LANES), dtype=wp.vec4i, device=device)
     q.dt = float(numerics.dt)
-    q.inv_zeps = wp.array(plan.inv_zeps, dtype=wp.float64, device=device)
-    q.alpha_hat = float(params.alpha_hat)
+    q.exp_table = wp.array(np.exp(-np.arange(EXP_TABLE_SIZE) / walker.EXP_PER_UNIT), dtype=wp.float64, device=device)
     if numerics.bessel == "table":
-        q.table = wp.array(bessel_table(), dtype=wp.vec4d, device=device)
+        cubics = bessel_cubics()
+        q.bessel = wp.array(cubics, dtype=walker.vec8d, device=device)
         q.inv_delta = 1.0 / BESSEL_TABLE_SPACING
+        q.x_table = len(cubics) * BESSEL_TABLE_SPACING
     else:
-        q.table = wp.zeros(1, dtype=wp.vec4d, device=device)
+        q.bessel = wp.zeros(1, dtype=walker.vec8d, device=device)
         q.inv_delta = 0.0
+        q.x_table = 0.0  # every argument goes to the exact functions
     matrix, weight = coupling(params, phase, n_drop)
     q.coupling = wp.array(matrix, dtype=wp.float64, device=device)
     q.source_weight = wp.array(weight, dtype=wp.float64, device=device)
@@ -163,10 +171,16 @@ class Ensemble:
             raise ParameterError("numerics: that quadrature needs a longer history than is stored")
         return quadrature_struct(plan, numerics, self.params, self.device, phase=self.phase, n_drop=self.n_drop)
 
+    def _stamp_now(self) -> None:
+        """The positions now into the ring's lag-0 slot, which the history sums read."""
+        wp.launch(walker.stamp_now, dim=(self.n_traj, self.n_drop), inputs=[self.pos, self.hist, self.step],
+                  device=self.device)
+
     def force(self, numerics: Numerics | None = None) -> np.ndarray:
         """Wave force [trajectory, droplet, 2] on each droplet now, from the stored history,
         with this ensemble's quadrature or another one (``numerics``) over the same history."""
         out = wp.zeros((self.n_traj, self.n_drop), dtype=wp.vec2d, device=self.device)
+        self._stamp_now()
         wp.launch(walker.evaluate_force, dim=(self.n_traj, self.n_drop),
                   inputs=[self.pos, self.hist, self.step, self._beta, self._quadrature_for(numerics), out],
                   device=self.device)
@@ -177,8 +191,9 @@ class Ensemble:
         xx, yy = np.meshgrid(np.asarray(x, float), np.asarray(y, float))
         pts = wp.array(np.stack([xx.ravel(), yy.ravel()], -1), dtype=wp.vec2d, device=self.device)
         out = wp.zeros(pts.shape[0], dtype=wp.float64, device=self.device)
+        self._stamp_now()
         wp.launch(walker.evaluate_height, dim=pts.shape[0],
-                  inputs=[pts, int(trajectory), self.pos, self.hist, self.step, self._quadrature_for(numerics), out],
+                  inputs=[pts, int(trajectory), self.hist, self.step, self._quadrature_for(numerics), out],
                   device=self.device)
         return out.numpy().reshape(xx.shape)
 

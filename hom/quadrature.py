@@ -80,6 +80,43 @@ class HistoryPlan:
         lags = list(self.tier_start) + [self.tier_start[-1] + self.n_last * self.tier_stride[-1]]
         return float(sum((lags[k + 1] - lags[k]) / s + 1 for k, s in enumerate(self.tier_stride)))
 
+    @property
+    def period(self) -> int:
+        """Steps after which the tiers' nodes repeat: the largest stride (each divides the next)."""
+        return int(self.tier_stride[-1])
+
+    def residue_terms(self, lanes: int = 1) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(count [period], lag [period, K] [steps], weight [period, K] [T_F M_e]) of the sum at
+        every step s with s % period = r: count[r] terms, lag 0 first, each tier on the grid of
+        absolute steps divisible by its stride (aligned to the next tier's grid at its far end),
+        weight = Gregory weight x spacing x exp(-z). count and K are padded to multiples of
+        ``lanes`` with entries of lag 0 and weight 0."""
+        starts, strides = [int(s) for s in self.tier_start], [int(m) for m in self.tier_stride]
+        base = self.period * (self.capacity // self.period + 1)  # any step >= capacity will do
+        rows = []
+        for res in range(self.period):
+            step = base + res
+            lags, weights, l_start = [], [], 0
+            for k, m in enumerate(strides):
+                if k + 1 < len(strides):
+                    nxt, m_next = starts[k + 1], strides[k + 1]
+                    n = (nxt + (step - nxt) % m_next - l_start) // m
+                    w = gregory_weights(n, far_end=True)
+                else:
+                    n = self.n_last
+                    w = gregory_weights(n, far_end=False)
+                lag = l_start + m * np.arange(n + 1)
+                lags.append(lag)
+                weights.append(self.dt * m * w * np.exp(-self.dt * lag))
+                l_start += n * m
+            rows.append((np.concatenate(lags), np.concatenate(weights)))
+        count = np.array([-(-len(lag) // lanes) * lanes for lag, _ in rows], dtype=np.int32)
+        lag = np.zeros((self.period, count.max()), dtype=np.int32)
+        weight = np.zeros((self.period, count.max()))
+        for r, (l, w) in enumerate(rows):
+            lag[r, : len(l)], weight[r, : len(w)] = l, w
+        return count, lag, weight
+
     def describe(self) -> str:
         parts = [f"z>={s * self.dt:.3g}: every {m} step(s)" for s, m in zip(self.tier_start, self.tier_stride)]
         return "; ".join(parts)

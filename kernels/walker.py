@@ -8,7 +8,8 @@ History layout: ``hist[b, j, s % cap]`` is droplet j's position at absolute step
 of step n the ring holds steps n-1 ... n-cap. The history integral over past lags l (z = l dt) is
 an end-corrected (Gregory) trapezoid sum on tiers of growing spacing (hom.quadrature): the newest
 lags at every step, older ones on grids of absolute steps divisible by the tier's stride, so the
-nodes of a tier never move as time advances. One tier of stride 1 is the brute-force sum.
+nodes of a tier never move as time advances. One tier of stride 1 is the brute-force sum. The
+nodes and weights repeat with the step modulo the largest stride and are tabulated on the host.
 """
 
 import warp as wp
@@ -16,99 +17,166 @@ import warp as wp
 from hom.kernels import status
 from hom.kernels.bessel import bessel_j0_j1x
 
+#: No adjoints are ever taken; a fused multiply-add wherever one fits (as CUDA does by default).
+MODULE_OPTIONS = {"enable_backward": False,
+                  "cpu_compiler_flags": (wp.config.cpu_compiler_flags or "-march=native") + " -ffp-contract=fast"}
+wp.set_module_options(MODULE_OPTIONS)
+
 STATUS_OK = wp.constant(status.OK)
 STATUS_DIVERGED = wp.constant(status.DIVERGED)
+#: One row of the Bessel table: cubic coefficients of J0 and of J1(x)/x on one interval.
+vec8d = wp.types.vector(length=8, dtype=wp.float64)
+#: Lags per call of a history term: the lanes of a vec4d.
+LANES = 4
+#: Four lags of a two-component quantity: rows x and y (or J0 and J1/x), lanes the lags.
+mat24d = wp.types.matrix(shape=(2, 4), dtype=wp.float64)
+#: Beyond this argument exp_neg4 returns 0 (exp(-40) = 4e-18: below every tolerance of the sum).
+EXP_CUT = 40.0
+#: Nodes per unit of exp_neg4's table exp(-n / EXP_PER_UNIT).
+EXP_PER_UNIT = 64
+_EXP_CUT = wp.constant(wp.float64(EXP_CUT))
+_EXP_PER_UNIT = wp.constant(wp.float64(EXP_PER_UNIT))
+_EXP_SPACING = wp.constant(wp.float64(1.0 / EXP_PER_UNIT))
 
 
 @wp.struct
 class HistoryQuadrature:
     """How the history integral is summed (hom.quadrature.HistoryPlan) and the wave's damping.
 
-    tier_start, tier_stride: first lag and spacing of each tier [steps]; n_last: intervals of the
-    last tier; corr: end correction of the trapezoid weights; dt [T_F M_e];
-    inv_zeps[l] = 1 / (l dt + 1/M_e); alpha_hat: spatial damping; table: (J0, J0', J1/x, (J1/x)')
-    at x = k / inv_delta, used when inv_delta > 0 (else the exact Bessel functions);
+    The tiers' nodes and weights depend on the step only through step % period, so they are
+    laid out once per residue, four lags to a block (hom.quadrature.HistoryPlan.residue_terms):
+    residue r has blocks[r] blocks, block g at index r * width + g holding, lane by lane,
+    weight (Gregory weight x spacing x exp(-z) [T_F M_e]; 0 in the padding after the last
+    lag), damp = alpha_hat / (z + 1/M_e) and lag [steps]; lag 0 comes first. Everything
+    shared by all trajectories at a lag is computed once, on the host.
+    exp_table[n] = exp(-n / EXP_PER_UNIT) (exp_neg4). bessel[k][0:4], bessel[k][4:8]: cubic
+    coefficients in t of J0 and J1/x on x = (k + t) / inv_delta, t in [0, 1) (one 64-byte row
+    per interval), used where all four lanes are below x_table (x_table = 0: the exact Bessel
+    functions everywhere);
     coupling[i, j]: the weight of droplet j's wave in the force on droplet i relative to i's own,
     phase_i phase_j beta_ij / beta_ii (bounce signs, docs/model.md section 5.5; unequal droplets,
     section 1.1); source_weight[j]: the weight of droplet j's wave in the height, phase_j
-    beta_0j / beta_00 (1 for droplet 1 in phase).
+    beta_0j / beta_00 (1 for droplet 1 in phase). dt [T_F M_e].
     """
 
-    tier_start: wp.array(dtype=int)
-    tier_stride: wp.array(dtype=int)
-    n_last: int
-    corr: wp.array(dtype=wp.float64)
+    period: int
+    width: int
+    blocks: wp.array(dtype=int)
+    weight: wp.array(dtype=wp.vec4d)
+    damp: wp.array(dtype=wp.vec4d)
+    lag: wp.array(dtype=wp.vec4i)
     dt: wp.float64
-    inv_zeps: wp.array(dtype=wp.float64)
-    alpha_hat: wp.float64
-    table: wp.array(dtype=wp.vec4d)
+    exp_table: wp.array(dtype=wp.float64)
+    bessel: wp.array(dtype=vec8d)
     inv_delta: wp.float64
+    x_table: wp.float64
     coupling: wp.array2d(dtype=wp.float64)
     source_weight: wp.array(dtype=wp.float64)
 
 
+# Four lags ride in the four lanes of a vec4d; written lane by lane, LLVM packs them into
+# SIMD registers (vsqrtpd, vfmadd...pd) where the data allow.
+
 @wp.func
-def bessel_table(x: wp.float64, table: wp.array(dtype=wp.vec4d), inv_delta: wp.float64) -> wp.vec2d:
-    """(J0(x), J1(x)/x) by cubic Hermite interpolation of ``table`` (values and x-derivatives at
-    x = k / inv_delta); the exact functions beyond the table."""
-    u = x * inv_delta
-    k = int(u)
-    if k >= table.shape[0] - 1:
-        return bessel_j0_j1x(x)
-    t = u - wp.float64(float(k))
-    a = table[k]
-    c = table[k + 1]
-    s = wp.float64(1.0) - t
-    h00 = (wp.float64(1.0) + wp.float64(2.0) * t) * s * s
-    h01 = t * t * (wp.float64(3.0) - wp.float64(2.0) * t)
-    delta = wp.float64(1.0) / inv_delta
-    h10 = t * s * s * delta
-    h11 = -t * t * s * delta
-    return wp.vec2d(h00 * a[0] + h10 * a[1] + h01 * c[0] + h11 * c[1],
-                    h00 * a[2] + h10 * a[3] + h01 * c[2] + h11 * c[3])
+def lesser(a: wp.float64, b: wp.float64) -> wp.float64:
+    """min(a, b) for numbers that are not NaN (one instruction; wp.min also orders NaNs)."""
+    return wp.where(a < b, a, b)
 
 
 @wp.func
-def _bessel(rho: wp.float64, q: HistoryQuadrature) -> wp.vec2d:
-    """(J0(rho), J1(rho)/rho) from ``q.table`` when q.inv_delta > 0, else exact."""
-    if q.inv_delta > wp.float64(0.0):
-        return bessel_table(rho, q.table, q.inv_delta)
-    return bessel_j0_j1x(rho)
+def greater(a: wp.float64, b: wp.float64) -> wp.float64:
+    """max(a, b) for numbers that are not NaN."""
+    return wp.where(a > b, a, b)
 
 
 @wp.func
-def wave_push(d: wp.vec2d, a: wp.float64, q: HistoryQuadrature) -> wp.vec2d:
-    """-grad_r of J0(|r - p|) exp(-a |r - p|^2) at r - p = d (a = alpha_hat / (z + eps)).
+def sqrt4(x: wp.vec4d) -> wp.vec4d:
+    return wp.vec4d(wp.sqrt(x[0]), wp.sqrt(x[1]), wp.sqrt(x[2]), wp.sqrt(x[3]))
 
-    = d * (J1(rho)/rho + 2 a J0(rho)) * exp(-a rho^2): regular at rho = 0, where it vanishes.
+
+@wp.func
+def floor4(u: wp.vec4d) -> wp.vec4d:
+    return wp.vec4d(wp.floor(u[0]), wp.floor(u[1]), wp.floor(u[2]), wp.floor(u[3]))
+
+
+@wp.func
+def horner4(t: wp.vec4d, c0: vec8d, c1: vec8d, c2: vec8d, c3: vec8d, o: int) -> wp.vec4d:
+    """Lane by lane, the cubic with coefficients c_lane[o .. o + 3] (t^0 first) at t."""
+    r = wp.vec4d(c0[o + 3], c1[o + 3], c2[o + 3], c3[o + 3])
+    r = wp.vec4d(c0[o + 2], c1[o + 2], c2[o + 2], c3[o + 2]) + wp.cw_mul(t, r)
+    r = wp.vec4d(c0[o + 1], c1[o + 1], c2[o + 1], c3[o + 1]) + wp.cw_mul(t, r)
+    return wp.vec4d(c0[o], c1[o], c2[o], c3[o]) + wp.cw_mul(t, r)
+
+
+@wp.func
+def exp_neg4(x: wp.vec4d, q: HistoryQuadrature) -> wp.vec4d:
+    """Lane by lane exp(-x), x >= 0, without a library call or a branch: exp(-n / EXP_PER_UNIT)
+    from ``q.exp_table`` times the degree-5 Taylor polynomial of exp(-r), r = x - n / EXP_PER_UNIT
+    in [0, 1/64) (relative error < 3e-14); 0 for x >= EXP_CUT, where exp(-x) < 5e-18."""
+    u = wp.vec4d(lesser(x[0], _EXP_CUT), lesser(x[1], _EXP_CUT), lesser(x[2], _EXP_CUT),
+                 lesser(x[3], _EXP_CUT)) * _EXP_PER_UNIT
+    n = floor4(u)
+    r = (u - n) * _EXP_SPACING
+    p = wp.vec4d(wp.float64(1.0 / 120.0))
+    p = wp.vec4d(wp.float64(1.0 / 24.0)) - wp.cw_mul(r, p)
+    p = wp.vec4d(wp.float64(1.0 / 6.0)) - wp.cw_mul(r, p)
+    p = wp.vec4d(wp.float64(0.5)) - wp.cw_mul(r, p)
+    p = wp.vec4d(wp.float64(1.0)) - wp.cw_mul(r, p)
+    p = wp.vec4d(wp.float64(1.0)) - wp.cw_mul(r, p)
+    t = q.exp_table
+    zero = wp.float64(0.0)
+    return wp.vec4d(wp.where(x[0] < _EXP_CUT, t[int(n[0])] * p[0], zero),
+                    wp.where(x[1] < _EXP_CUT, t[int(n[1])] * p[1], zero),
+                    wp.where(x[2] < _EXP_CUT, t[int(n[2])] * p[2], zero),
+                    wp.where(x[3] < _EXP_CUT, t[int(n[3])] * p[3], zero))
+
+
+@wp.func
+def bessel_pair4(x: wp.vec4d, q: HistoryQuadrature) -> mat24d:
+    """Lane by lane (J0(x), J1(x)/x), rows 0 and 1, x >= 0: from the cubic of the interval
+    holding x when all four lanes lie inside the table, else exact (hom.kernels.bessel)."""
+    if greater(greater(x[0], x[1]), greater(x[2], x[3])) < q.x_table:
+        u = x * q.inv_delta
+        k = floor4(u)
+        t = u - k
+        c0 = q.bessel[int(k[0])]
+        c1 = q.bessel[int(k[1])]
+        c2 = q.bessel[int(k[2])]
+        c3 = q.bessel[int(k[3])]
+        j0 = horner4(t, c0, c1, c2, c3, 0)
+        j1x = horner4(t, c0, c1, c2, c3, 4)
+        return mat24d(j0[0], j0[1], j0[2], j0[3], j1x[0], j1x[1], j1x[2], j1x[3])
+    b0 = bessel_j0_j1x(x[0])
+    b1 = bessel_j0_j1x(x[1])
+    b2 = bessel_j0_j1x(x[2])
+    b3 = bessel_j0_j1x(x[3])
+    return mat24d(b0[0], b1[0], b2[0], b3[0], b0[1], b1[1], b2[1], b3[1])
+
+
+@wp.func
+def wave_push(dx: wp.vec4d, dy: wp.vec4d, a: wp.vec4d, q: HistoryQuadrature) -> mat24d:
+    """-grad_r of J0(|r - p|) exp(-a |r - p|^2) at r - p = (dx, dy), four lags at once (lanes;
+    a = alpha_hat / (z + eps)); rows: x and y components.
+
+    = d * (J1(rho)/rho + 2 a J0(rho)) * exp(-a rho^2): regular at rho = 0, where it vanishes
+    (so a droplet's own term at lag 0 is exactly 0). With alpha_hat = 0, a = 0 and this is
+    d * J1(rho)/rho exactly (exp_neg4(0) = 1).
     """
-    rho2 = wp.dot(d, d)
-    b = _bessel(wp.sqrt(rho2), q)
-    if not (q.alpha_hat > wp.float64(0.0)):
-        return d * b[1]
-    return d * ((b[1] + wp.float64(2.0) * a * b[0]) * wp.exp(-a * rho2))
+    rho2 = wp.cw_mul(dx, dx) + wp.cw_mul(dy, dy)
+    b = bessel_pair4(sqrt4(rho2), q)
+    f = wp.cw_mul(b[1] + wp.cw_mul(a + a, b[0]), exp_neg4(wp.cw_mul(a, rho2), q))
+    fx = wp.cw_mul(f, dx)
+    fy = wp.cw_mul(f, dy)
+    return mat24d(fx[0], fx[1], fx[2], fx[3], fy[0], fy[1], fy[2], fy[3])
 
 
 @wp.func
-def wave_height(d: wp.vec2d, a: wp.float64, q: HistoryQuadrature) -> wp.vec2d:
-    """The wave J0(|r - p|) exp(-a |r - p|^2) at r - p = d, in the x component."""
-    rho2 = wp.dot(d, d)
-    g = _bessel(wp.sqrt(rho2), q)[0]
-    if q.alpha_hat > wp.float64(0.0):
-        g = g * wp.exp(-a * rho2)
-    return wp.vec2d(g, wp.float64(0.0))
-
-
-@wp.func
-def gregory_weight(idx: int, n: int, far_end: int, corr: wp.array(dtype=wp.float64)) -> wp.float64:
-    """Weight (in units of h) of point idx of an end-corrected trapezoid over n intervals."""
-    w = wp.float64(1.0)
-    m = corr.shape[0]
-    if idx < m:
-        w += corr[idx]
-    if far_end != 0 and n - idx < m:
-        w += corr[n - idx]
-    return w
+def wave_height(dx: wp.vec4d, dy: wp.vec4d, a: wp.vec4d, q: HistoryQuadrature) -> mat24d:
+    """The wave J0(|r - p|) exp(-a |r - p|^2) at r - p = (dx, dy), four lags at once, in row 0."""
+    rho2 = wp.cw_mul(dx, dx) + wp.cw_mul(dy, dy)
+    g = wp.cw_mul(bessel_pair4(sqrt4(rho2), q)[0], exp_neg4(wp.cw_mul(a, rho2), q))
+    zero = wp.float64(0.0)
+    return mat24d(g[0], g[1], g[2], g[3], zero, zero, zero, zero)
 
 
 @wp.func
@@ -120,79 +188,51 @@ def source_sign(q: HistoryQuadrature, i: int, j: int) -> wp.float64:
 
 
 def history_sum(term):
-    """A @wp.func summing ``term(d, a, q)`` (wave_push or wave_height) over every droplet's past:
-    one compiled function per term, so no runtime switch sits in the inner loop."""
+    """A @wp.func summing ``term(dx, dy, a, q)`` (wave_push or wave_height, four lags per call)
+    over every droplet's past: one compiled function per term, so no runtime switch sits in
+    the inner loop."""
 
     @wp.func
-    def summed(
-        b: int,
-        i: int,
-        r: wp.vec2d,
-        eval_pos: wp.array2d(dtype=wp.vec2d),
-        hist: wp.array3d(dtype=wp.vec2d),
-        step: int,
-        q: HistoryQuadrature,
-    ) -> wp.vec2d:
+    def summed(b: int, i: int, r: wp.vec2d, hist: wp.array3d(dtype=wp.vec2d), step: int,
+               q: HistoryQuadrature) -> wp.vec2d:
         """Sum over all droplets' pasts of the term at r for droplet i (i = -1: a point that is
         no droplet), at absolute step ``step``.
 
-        Lag 0 is the droplets' evaluation positions ``eval_pos[b, j]``; lag l >= 1 is read from the
-        ring (``step`` >= cap, so ``step - l`` is never negative). Tier k spans lags from its aligned
-        start to the next tier's aligned start, every tier_stride[k] steps, with an end-corrected
-        trapezoid rule; the last tier has n_last intervals and a plain cut. Each source droplet's
-        sum enters with the weight q.coupling[i, j] (q.source_weight[j] for a point that is no droplet).
-        Returns the summed term (for wave_push: the force / beta; for wave_height: h in x).
+        Lag 0 is slot step % cap, where the caller has put the droplets' evaluation positions
+        (that slot held step - cap, beyond every lag); lag l >= 1 is slot (step - l) % cap
+        (``step`` >= cap). The nodes and weights are those of residue step % q.period, four
+        lags per block (see HistoryQuadrature); each lane keeps its own partial sum. Each source
+        droplet's sum enters with the weight q.coupling[i, j] (q.source_weight[j] for a point
+        that is no droplet). Returns the summed term (for wave_push: the force / beta; for
+        wave_height: h in x).
         """
         cap = hist.shape[2]
-        n_drop = eval_pos.shape[1]
-        n_tiers = q.tier_stride.shape[0]
-        dt = q.dt
+        n_drop = hist.shape[1]
+        res = step % q.period
+        first = res * q.width
+        last = first + q.blocks[res]
+        now = step % cap
+        rx = wp.vec4d(r[0])
+        ry = wp.vec4d(r[1])
         total = wp.vec2d(wp.float64(0.0), wp.float64(0.0))
-        zero = wp.vec2d(wp.float64(0.0), wp.float64(0.0))
-        # sources two at a time: one pass over the lags serves both (weights, decay and ring slot
-        # are the same); each keeps its own sum, added in source order as one at a time would be
-        for j0 in range(0, n_drop, 2):
-            j1 = j0 + 1
-            pair = j1 < n_drop
-            acc0 = zero
-            acc1 = zero
-            l_start = int(0)
-            for k in range(n_tiers):
-                m = q.tier_stride[k]
-                far_end = int(1)
-                n = q.n_last
-                if k + 1 < n_tiers:
-                    nxt = q.tier_start[k + 1]
-                    m_next = q.tier_stride[k + 1]
-                    l_end = nxt + (step - nxt) % m_next  # first lag >= nxt on the next tier's grid
-                    n = (l_end - l_start) / m
-                else:
-                    far_end = 0
-                h = dt * wp.float64(float(m))
-                decay = wp.exp(-dt * wp.float64(float(l_start)))
-                step_decay = wp.exp(-h)
-                slot = (step - l_start) % cap
-                for idx in range(n + 1):
-                    lag = l_start + idx * m
-                    w = h * gregory_weight(idx, n, far_end, q.corr) * decay
-                    a = q.alpha_hat * q.inv_zeps[lag]
-                    if lag == 0:  # the newest points; a droplet's own vanishes
-                        if j0 != i:
-                            acc0 += w * term(r - eval_pos[b, j0], a, q)
-                        if pair and j1 != i:
-                            acc1 += w * term(r - eval_pos[b, j1], a, q)
-                    else:
-                        acc0 += w * term(r - hist[b, j0, slot], a, q)
-                        if pair:
-                            acc1 += w * term(r - hist[b, j1, slot], a, q)
-                    decay *= step_decay
-                    slot -= m
-                    if slot < 0:
-                        slot += cap
-                l_start = l_start + n * m
-            total += source_sign(q, i, j0) * acc0
-            if pair:
-                total += source_sign(q, i, j1) * acc1
+        for j in range(n_drop):
+            sx = wp.vec4d(wp.float64(0.0))
+            sy = wp.vec4d(wp.float64(0.0))
+            for g in range(first, last):
+                # now - lag runs from now down to now - cap + 1: a negative index counts from
+                # the end of the ring (Warp's array indexing), which is the slot of step - lag
+                lag = q.lag[g]
+                p0 = hist[b, j, now - lag[0]]
+                p1 = hist[b, j, now - lag[1]]
+                p2 = hist[b, j, now - lag[2]]
+                p3 = hist[b, j, now - lag[3]]
+                t = term(rx - wp.vec4d(p0[0], p1[0], p2[0], p3[0]), ry - wp.vec4d(p0[1], p1[1], p2[1], p3[1]),
+                         q.damp[g], q)
+                w = q.weight[g]
+                sx += wp.cw_mul(w, t[0])
+                sy += wp.cw_mul(w, t[1])
+            acc = wp.vec2d((sx[0] + sx[1]) + (sx[2] + sx[3]), (sy[0] + sy[1]) + (sy[2] + sy[3]))
+            total += source_sign(q, i, j) * acc
         return total
 
     return summed
@@ -201,6 +241,13 @@ def history_sum(term):
 #: Sum of the wave push (force / beta) on a droplet, and the wave height at a point.
 history_force = history_sum(wave_push)
 history_height = history_sum(wave_height)
+
+
+@wp.kernel
+def stamp_now(pos: wp.array2d(dtype=wp.vec2d), hist: wp.array3d(dtype=wp.vec2d), step: int):
+    """Put the droplets' positions now into the ring's lag-0 slot (step % cap, a free slot)."""
+    b, j = wp.tid()
+    hist[b, j, step % hist.shape[2]] = pos[b, j]
 
 
 @wp.kernel
@@ -253,16 +300,18 @@ def advance_heun(
     half_dt = wp.float64(0.5) * dt
     for n in range(step0, step0 + n_steps):
         for i in range(n_drop):
-            f = beta[i] * history_force(b, i, pos[b, i], pos, hist, n, q)
+            hist[b, i, n % cap] = pos[b, i]  # lag 0 of the predictor, and the ring's newest step
+        for i in range(n_drop):
+            f = beta[i] * history_force(b, i, pos[b, i], hist, n, q)
             acc = (f - vel[b, i]) * (wp.float64(1.0) / kappa[i])
             force0[b, i] = acc
             pos_pred[b, i] = pos[b, i] + dt * vel[b, i]
             vel_pred[b, i] = vel[b, i] + dt * acc
         for i in range(n_drop):
-            hist[b, i, n % cap] = pos[b, i]
+            hist[b, i, (n + 1) % cap] = pos_pred[b, i]  # lag 0 of the corrector (overwritten next step)
         bad = int(0)
         for i in range(n_drop):
-            f = beta[i] * history_force(b, i, pos_pred[b, i], pos_pred, hist, n + 1, q)
+            f = beta[i] * history_force(b, i, pos_pred[b, i], hist, n + 1, q)
             acc = (f - vel_pred[b, i]) * (wp.float64(1.0) / kappa[i])
             v_new = vel[b, i] + half_dt * (force0[b, i] + acc)
             pos[b, i] = pos[b, i] + half_dt * (vel[b, i] + vel_pred[b, i])
@@ -296,21 +345,22 @@ def evaluate_force(
     q: HistoryQuadrature,
     force: wp.array2d(dtype=wp.vec2d),
 ):
-    """Wave force F_i = -beta_i grad h on every droplet at its position now (absolute step ``step``)."""
+    """Wave force F_i = -beta_i grad h on every droplet at its position now (absolute step
+    ``step``; the positions must be in the ring's lag-0 slot: stamp_now)."""
     b, i = wp.tid()
-    force[b, i] = beta[i] * history_force(b, i, pos[b, i], pos, hist, step, q)
+    force[b, i] = beta[i] * history_force(b, i, pos[b, i], hist, step, q)
 
 
 @wp.kernel
 def evaluate_height(
     points: wp.array(dtype=wp.vec2d),
     b: int,
-    pos: wp.array2d(dtype=wp.vec2d),
     hist: wp.array3d(dtype=wp.vec2d),
     step: int,
     q: HistoryQuadrature,
     out: wp.array(dtype=wp.float64),
 ):
-    """Wave height h(r) of trajectory b at each of ``points`` now (docs/model.md section 1)."""
+    """Wave height h(r) of trajectory b at each of ``points`` now (docs/model.md section 1; the
+    positions must be in the ring's lag-0 slot: stamp_now)."""
     k = wp.tid()
-    out[k] = history_height(b, -1, points[k], pos, hist, step, q)[0]
+    out[k] = history_height(b, -1, points[k], hist, step, q)[0]
