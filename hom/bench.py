@@ -32,29 +32,38 @@ DESCRIPTION = ("Time the engine (brute-force and tiered history sums) and the pl
 #: The bench's droplet stays at the paper's printed d_hat of point C, so timings compare across versions.
 BENCH_D_HAT = 0.13
 
-#: Flops of one history term, counted from kernels/walker.py and kernels/bessel.py, with
-#: sqrt/exp/sin/cos/division counted as 20 flops each: difference and rho^2 (5), sqrt (20), the
-#: alpha_hat factor (exp + 5), weight and accumulation (6), and the Bessel pair -- exact: two
-#: degree-14 Clenshaw sums (~90) or four degree-10 sums plus division, sin, cos (~180), ~125 on
-#: average; table: index, two cubic Hermite interpolants (~30).
-FLOPS_PER_TERM = {"exact": 180.0, "table": 85.0}
-#: AVX2 + FMA: 2 FMA pipes x 4 doubles x 2 flops per cycle and core.
-FLOPS_PER_CYCLE = 16.0
+#: Floating-point operations of one history term (one lane of kernels/walker.py wave_push and
+#: its share of history_sum), a fused multiply-add counted as 2, a square root as 1, floors,
+#: comparisons, selects and conversions as 0 (README "Performance" derives them line by line):
+#: separation 2, rho^2 3, sqrt 1, Bessel pair 15 (index 1, fraction 1, two cubics 12, range test
+#: 1), damping factor 4, exponential 15 (clamp and scale 2, fraction 2, degree-5 polynomial 10,
+#: table factor 1), product 1, x and y 2, weighted accumulation 4. The brute-force path's exact
+#: Bessel pair (hom.kernels.bessel) replaces the 15 by about 140 (two Clenshaw sums of degree 14
+#: below x = 8; above, four of degree 10, a division, a square root, a sine and a cosine).
+FLOPS_PER_TERM = {"table": 47.0, "exact": 172.0}
+#: Double-precision flops per cycle and core: 2 FMA units x (8 lanes with AVX-512, 4 with AVX2) x 2.
+FLOPS_PER_CYCLE = {"avx512f": 32.0, "avx2": 16.0}
 
 
 def cpu_peak_flops(cores: int) -> tuple[float, str]:
+    """The CPU's peak double-precision rate [flop/s] on ``cores`` cores, and a description."""
     mhz = None
     name = "unknown CPU"
+    flags: set[str] = set()
     try:
         for line in Path("/proc/cpuinfo").read_text().splitlines():
             if line.startswith("cpu MHz") and mhz is None:
                 mhz = float(line.split(":")[1])
             if line.startswith("model name"):
                 name = line.split(":")[1].strip()
+            if line.startswith("flags"):
+                flags = set(line.split(":")[1].split())
     except OSError:
         pass
     mhz = mhz or 2500.0
-    return cores * mhz * 1e6 * FLOPS_PER_CYCLE, f"{name}, {cores} core(s) at {mhz:.0f} MHz"
+    isa = "avx512f" if "avx512f" in flags else "avx2"
+    per_cycle = FLOPS_PER_CYCLE[isa]
+    return cores * mhz * 1e6 * per_cycle, f"{name}, {cores} core(s) at {mhz:.0f} MHz, {per_cycle:.0f} flop/cycle ({isa})"
 
 
 def _launch(n_traj: int):
@@ -110,13 +119,59 @@ def time_reference(p, pos, vel, numerics: Numerics, *, steps: int, repeats: int)
     return statistics.median(walls)
 
 
+def time_breakdown(p, pos, vel, numerics: Numerics, *, repeats: int, calls: int = 8) -> dict[str, dict]:
+    """ns per history term (one core) of each variant of hom.kernels.probe, at the bench's
+    launch after 10 time units: the median and the minimum over ``repeats`` launches, each
+    summing every droplet's history ``calls`` times."""
+    import warp as wp
+
+    from hom.kernels import probe
+
+    init_warp("cpu")
+    wp.load_module(probe, device="cpu")
+    ens = Ensemble(p, pos, vel, numerics=numerics, device="cpu")
+    ens.advance(int(round(10.0 / numerics.dt)))
+    ens.stamp_now()
+    out = wp.zeros((ens.n_traj, ens.n_drop), dtype=wp.vec2d, device="cpu")
+    terms = ens.n_traj * ens.n_drop ** 2 * ens.plan.terms_per_source * calls
+    walls: dict[str, list[float]] = {name: [] for name in probe.VARIANTS}
+    for _ in range(repeats + 1):  # interleaved, so a slow spell of the machine hits every variant
+        for name, kernel in probe.VARIANTS.items():
+            t = time.perf_counter()
+            wp.launch(kernel, dim=(ens.n_traj, ens.n_drop),
+                      inputs=[ens.pos, ens.hist, ens.step, ens.quadrature, calls, out], device="cpu")
+            wp.synchronize_device("cpu")
+            walls[name].append(time.perf_counter() - t)
+    return {name: dict(median_ns=1e9 * statistics.median(w[1:]) / terms, min_ns=1e9 * min(w[1:]) / terms)
+            for name, w in walls.items()}
+
+
+#: What each step of the breakdown removes (hom.kernels.probe, in order).
+BREAKDOWN_PIECES = {"no_exp": "damping exponential", "no_bessel": "Bessel pair (table)", "no_sqrt": "square root",
+                    "read_only": "rest of the term (products, weights)", "loop_only": "ring reads (memory traffic)"}
+
+
+def print_breakdown(rows: dict[str, dict]) -> None:
+    names = list(rows)
+    print(f"per-term breakdown, one core ({len(names)} variants of hom.kernels.probe, interleaved):")
+    print(f"{'variant':10s} {'ns/term':>8s} {'min':>6s}   piece removed: ns/term")
+    for k, name in enumerate(names):
+        r = rows[name]
+        line = f"{name:10s} {r['median_ns']:8.2f} {r['min_ns']:6.2f}"
+        if k:
+            prev = rows[names[k - 1]]
+            line += f"   {BREAKDOWN_PIECES[name]}: {prev['median_ns'] - r['median_ns']:.2f}"
+        print(line)
+    print(f"{'':10s} loop, node loads and index arithmetic: {rows[names[-1]]['median_ns']:.2f}")
+
+
 def add_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--trajectories", type=int, default=64, metavar="N",
                     help="trajectories per timed batch, launched near the crossing at point C")
-    ap.add_argument("--steps", type=int, default=320, metavar="N", help="engine steps per repeat")
+    ap.add_argument("--steps", type=int, default=640, metavar="N", help="engine steps per repeat")
     ap.add_argument("--reference-steps", type=int, default=6, metavar="N",
                     help="steps of the numpy reference per repeat; it is slow")
-    ap.add_argument("--repeats", type=int, default=3, metavar="N",
+    ap.add_argument("--repeats", type=int, default=5, metavar="N",
                     help="timed repeats after one warm-up; the median is reported")
     ap.add_argument("--device", default="cpu", help="Warp device: cpu or cuda:N")
     ap.add_argument("--threads", type=int, default=None, metavar="N",
@@ -129,6 +184,8 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--no-reference", action="store_true", help="skip the plain-numpy reference")
     ap.add_argument("--scaling", action="store_true",
                     help="also time 100, 1000 and 10000 trajectories per batch (cost per trajectory)")
+    ap.add_argument("--breakdown", action="store_true",
+                    help="also time the per-term variants of hom.kernels.probe (what each piece of a term costs, one core)")
     ap.add_argument("--json", type=Path, default=None, metavar="FILE", help="also write the numbers here (JSON)")
 
 
@@ -164,7 +221,7 @@ def run(args: argparse.Namespace) -> int:
         per_traj_step = wall / (args.steps * args.trajectories)
         traj_per_s = 1.0 / (per_traj_step * t_end / args.dt)
         terms_per_s = terms / per_traj_step
-        ceiling = peak / FLOPS_PER_TERM[bessel]
+        ceiling = peak / FLOPS_PER_TERM[bessel]  # terms/s at the peak flop rate
         rows[label] = dict(wall_s=wall, kernel_share=share, terms_per_traj_step=terms,
                            traj_step_s=per_traj_step, trajectories_per_s_t250=traj_per_s,
                            trajectories_per_s_per_core=traj_per_s / threads, terms_per_s=terms_per_s,
@@ -214,6 +271,10 @@ def run(args: argparse.Namespace) -> int:
             mem = Ensemble(p_n, pos_n[:1], vel_n[:1], numerics=num, device=args.device).memory_bytes_per_trajectory
             results["scaling"].append(dict(batch=n, traj_step_s=per, bytes_per_trajectory=mem))
             print(f"{n:7d} {1e6 * per:22.3f} {1.0 / (per * t_end / args.dt):15.4g} {mem:13d}")
+    if args.breakdown:
+        num = Numerics(dt=args.dt, history=args.history, tol=args.tol)
+        results["breakdown"] = time_breakdown(p, pos, vel, num, repeats=max(args.repeats, 9))
+        print_breakdown(results["breakdown"])
     if args.json:
         args.json.write_text(json.dumps(results, indent=2))
     return 0

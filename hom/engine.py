@@ -171,7 +171,12 @@ class Ensemble:
             raise ParameterError("numerics: that quadrature needs a longer history than is stored")
         return quadrature_struct(plan, numerics, self.params, self.device, phase=self.phase, n_drop=self.n_drop)
 
-    def _stamp_now(self) -> None:
+    @property
+    def quadrature(self):
+        """This ensemble's :class:`hom.kernels.walker.HistoryQuadrature` (on its device)."""
+        return self._quadrature
+
+    def stamp_now(self) -> None:
         """The positions now into the ring's lag-0 slot, which the history sums read."""
         wp.launch(walker.stamp_now, dim=(self.n_traj, self.n_drop), inputs=[self.pos, self.hist, self.step],
                   device=self.device)
@@ -180,7 +185,7 @@ class Ensemble:
         """Wave force [trajectory, droplet, 2] on each droplet now, from the stored history,
         with this ensemble's quadrature or another one (``numerics``) over the same history."""
         out = wp.zeros((self.n_traj, self.n_drop), dtype=wp.vec2d, device=self.device)
-        self._stamp_now()
+        self.stamp_now()
         wp.launch(walker.evaluate_force, dim=(self.n_traj, self.n_drop),
                   inputs=[self.pos, self.hist, self.step, self._beta, self._quadrature_for(numerics), out],
                   device=self.device)
@@ -191,7 +196,7 @@ class Ensemble:
         xx, yy = np.meshgrid(np.asarray(x, float), np.asarray(y, float))
         pts = wp.array(np.stack([xx.ravel(), yy.ravel()], -1), dtype=wp.vec2d, device=self.device)
         out = wp.zeros(pts.shape[0], dtype=wp.float64, device=self.device)
-        self._stamp_now()
+        self.stamp_now()
         wp.launch(walker.evaluate_height, dim=pts.shape[0],
                   inputs=[pts, int(trajectory), self.hist, self.step, self._quadrature_for(numerics), out],
                   device=self.device)
