@@ -76,32 +76,34 @@ def _launch(n_traj: int):
 
 
 def time_engine(p, pos, vel, numerics: Numerics, *, steps: int, threads: int, device: str, repeats: int):
-    """Median wall time of ``steps`` steps, kernel share, and terms per step and trajectory."""
+    """Median wall time of ``steps`` steps of every shard in parallel (the ensembles are built
+    and their straight pasts filled before the clock starts: in a run that is a one-off), the
+    share of it inside the step kernel, and the terms per step and trajectory."""
+    import warp as wp
+
     init_warp(device)
     bounds = np.linspace(0, len(pos), threads + 1).astype(int)
     from concurrent.futures import ThreadPoolExecutor
 
     walls, kernel = [], []
     ens_list = None
-    for _ in range(repeats + 1):  # the first repeat warms caches and is dropped
-        t0 = time.perf_counter()
-        ens_list = [Ensemble(p, pos[a:b], vel[a:b], numerics=numerics, device=device)
-                    for a, b in zip(bounds[:-1], bounds[1:])]
-        k_times = []
-
-        def run(ens):
-            t = time.perf_counter()
-            ens.advance(steps)
-            import warp as wp
-
+    with ThreadPoolExecutor(max_workers=threads) as pool:
+        for _ in range(repeats + 1):  # the first repeat warms caches and is dropped
+            ens_list = [Ensemble(p, pos[a:b], vel[a:b], numerics=numerics, device=device)
+                        for a, b in zip(bounds[:-1], bounds[1:])]
             wp.synchronize_device(device)
-            k_times.append(time.perf_counter() - t)
-            return ens.state()
+            k_times = []
 
-        with ThreadPoolExecutor(max_workers=threads) as pool:
+            def run(ens):
+                t = time.perf_counter()
+                ens.advance(steps)
+                wp.synchronize_device(device)
+                k_times.append(time.perf_counter() - t)
+
+            t0 = time.perf_counter()
             list(pool.map(run, ens_list))
-        walls.append(time.perf_counter() - t0)
-        kernel.append(max(k_times))
+            walls.append(time.perf_counter() - t0)
+            kernel.append(max(k_times))
     plan = ens_list[0].plan
     terms = 2 * pos.shape[1] ** 2 * plan.terms_per_source  # 2 Heun stages x droplet pairs
     return statistics.median(walls[1:]), statistics.median(kernel[1:]) / statistics.median(walls[1:]), terms, plan
@@ -122,7 +124,7 @@ def time_reference(p, pos, vel, numerics: Numerics, *, steps: int, repeats: int)
 def time_breakdown(p, pos, vel, numerics: Numerics, *, repeats: int, calls: int = 8) -> dict[str, dict]:
     """ns per history term (one core) of each variant of hom.kernels.probe, at the bench's
     launch after 10 time units: the median and the minimum over ``repeats`` launches, each
-    summing every droplet's history ``calls`` times."""
+    summing every droplet's history as at ``calls`` successive steps."""
     import warp as wp
 
     from hom.kernels import probe
@@ -133,7 +135,9 @@ def time_breakdown(p, pos, vel, numerics: Numerics, *, repeats: int, calls: int 
     ens.advance(int(round(10.0 / numerics.dt)))
     ens.stamp_now()
     out = wp.zeros((ens.n_traj, ens.n_drop), dtype=wp.vec2d, device="cpu")
-    terms = ens.n_traj * ens.n_drop ** 2 * ens.plan.terms_per_source * calls
+    count = ens.plan.residue_terms()[0]  # real terms per source at each residue (no padding)
+    steps = ens.step - np.arange(calls)
+    terms = ens.n_traj * ens.n_drop ** 2 * int(count[steps % ens.plan.period].sum())
     walls: dict[str, list[float]] = {name: [] for name in probe.VARIANTS}
     for _ in range(repeats + 1):  # interleaved, so a slow spell of the machine hits every variant
         for name, kernel in probe.VARIANTS.items():
@@ -168,7 +172,8 @@ def print_breakdown(rows: dict[str, dict]) -> None:
 def add_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--trajectories", type=int, default=64, metavar="N",
                     help="trajectories per timed batch, launched near the crossing at point C")
-    ap.add_argument("--steps", type=int, default=640, metavar="N", help="engine steps per repeat")
+    ap.add_argument("--steps", type=int, default=1280, metavar="N", help="engine steps per repeat (tiered path)")
+    ap.add_argument("--brute-steps", type=int, default=320, metavar="N", help="engine steps per repeat (brute-force path)")
     ap.add_argument("--reference-steps", type=int, default=6, metavar="N",
                     help="steps of the numpy reference per repeat; it is slow")
     ap.add_argument("--repeats", type=int, default=5, metavar="N",
@@ -200,9 +205,11 @@ def main(argv=None) -> int:
 def run(args: argparse.Namespace) -> int:
     """Run the bench with parsed arguments; returns the exit status."""
     threads = args.threads or (default_threads() if args.device == "cpu" else 1)
-    for name in ("trajectories", "steps", "reference_steps", "repeats"):
+    for name in ("trajectories", "steps", "brute_steps", "reference_steps", "repeats"):
         if getattr(args, name) < 1:
-            ap.error(f"--{name.replace('_', '-')} must be at least 1")
+            print(f"hom bench: --{name.replace('_', '-')} = {getattr(args, name)} is out of range; allowed: at least 1",
+                  file=sys.stderr)
+            return 2
     init_warp(args.device)  # start-up messages before the table
     p, pos, vel = _launch(args.trajectories)
     t_end = 250.0
@@ -216,9 +223,10 @@ def run(args: argparse.Namespace) -> int:
     rows = {}
     for label, tiers, bessel in (("brute", "brute", "exact"), ("tiered", "auto", "table")):
         num = Numerics(dt=args.dt, history=args.history, tiers=tiers, bessel=bessel, tol=args.tol)
-        wall, share, terms, plan = time_engine(p, pos, vel, num, steps=args.steps, threads=threads,
+        steps = args.brute_steps if label == "brute" else args.steps
+        wall, share, terms, plan = time_engine(p, pos, vel, num, steps=steps, threads=threads,
                                                device=args.device, repeats=args.repeats)
-        per_traj_step = wall / (args.steps * args.trajectories)
+        per_traj_step = wall / (steps * args.trajectories)
         traj_per_s = 1.0 / (per_traj_step * t_end / args.dt)
         terms_per_s = terms / per_traj_step
         ceiling = peak / FLOPS_PER_TERM[bessel]  # terms/s at the peak flop rate

@@ -17,7 +17,7 @@ from hom import variables
 from hom.device import default_threads, init_warp
 from hom.errors import ParameterError
 from hom.kernels import status as status_codes
-from hom.kernels import walker
+from hom.kernels import lanes, walker
 from hom.numerics import (BESSEL_TABLE_SPACING, DEFAULT_BESSEL, DEFAULT_DT, DEFAULT_HISTORY, DEFAULT_TIERS,
                           DEFAULT_TOL, SPEED_LIMIT_FACTOR, Numerics, bessel_cubics, record_schedule)
 from hom.params import DropletParams, ModelParams
@@ -37,8 +37,8 @@ def coupling(params: ModelParams | DropletParams, phase=None, n_drop: int = 2):
     return signs[:, None] * signs[None, :] * ratio, signs * (beta[0] / beta[0, 0])
 
 
-#: exp(-n / EXP_PER_UNIT) for n up to EXP_PER_UNIT x the cut of kernels/walker.exp_neg4, and one more.
-EXP_TABLE_SIZE = int(walker.EXP_PER_UNIT * walker.EXP_CUT) + 1
+#: exp(-n / EXP_PER_UNIT) for n up to EXP_PER_UNIT x the cut of kernels/lanes.exp_neg4, and one more.
+EXP_TABLE_SIZE = int(lanes.EXP_PER_UNIT * lanes.EXP_CUT) + 1
 
 
 def quadrature_struct(plan: HistoryPlan, numerics: Numerics, params: ModelParams | DropletParams, device: str,
@@ -48,21 +48,21 @@ def quadrature_struct(plan: HistoryPlan, numerics: Numerics, params: ModelParams
     phase: bounce sign of each droplet [droplet] (+1 in phase, -1 out of phase; default all +1).
     """
     q = walker.HistoryQuadrature()
-    count, lag, weight = plan.residue_terms(lanes=walker.LANES)
-    q.period, q.width = plan.period, lag.shape[1] // walker.LANES
-    q.blocks = wp.array(count // walker.LANES, dtype=int, device=device)
-    q.weight = wp.array(weight.reshape(-1, walker.LANES), dtype=wp.vec4d, device=device)
-    q.damp = wp.array((float(params.alpha_hat) * plan.inv_zeps[lag]).reshape(-1, walker.LANES), dtype=wp.vec4d, device=device)
-    q.lag = wp.array(lag.reshape(-1, walker.LANES), dtype=wp.vec4i, device=device)
+    count, lag, weight = plan.residue_terms(lanes=lanes.LANES)
+    q.period, q.width = plan.period, lag.shape[1] // lanes.LANES
+    q.blocks = wp.array(count // lanes.LANES, dtype=int, device=device)
+    q.weight = wp.array(weight.reshape(-1, lanes.LANES), dtype=wp.vec4d, device=device)
+    q.damp = wp.array((float(params.alpha_hat) * plan.inv_zeps[lag]).reshape(-1, lanes.LANES), dtype=wp.vec4d, device=device)
+    q.lag = wp.array(lag.reshape(-1, lanes.LANES), dtype=wp.vec4i, device=device)
     q.dt = float(numerics.dt)
-    q.exp_table = wp.array(np.exp(-np.arange(EXP_TABLE_SIZE) / walker.EXP_PER_UNIT), dtype=wp.float64, device=device)
+    q.exp_table = wp.array(np.exp(-np.arange(EXP_TABLE_SIZE) / lanes.EXP_PER_UNIT), dtype=wp.float64, device=device)
     if numerics.bessel == "table":
         cubics = bessel_cubics()
-        q.bessel = wp.array(cubics, dtype=walker.vec8d, device=device)
+        q.bessel = wp.array(cubics, dtype=lanes.vec8d, device=device)
         q.inv_delta = 1.0 / BESSEL_TABLE_SPACING
         q.x_table = len(cubics) * BESSEL_TABLE_SPACING
     else:
-        q.bessel = wp.zeros(1, dtype=walker.vec8d, device=device)
+        q.bessel = wp.zeros(1, dtype=lanes.vec8d, device=device)
         q.inv_delta = 0.0
         q.x_table = 0.0  # every argument goes to the exact functions
     matrix, weight = coupling(params, phase, n_drop)

@@ -76,9 +76,9 @@ class HistoryPlan:
 
     @property
     def terms_per_source(self) -> float:
-        """Mean number of history points summed per (droplet, source droplet) pair and stage."""
-        lags = list(self.tier_start) + [self.tier_start[-1] + self.n_last * self.tier_stride[-1]]
-        return float(sum((lags[k + 1] - lags[k]) / s + 1 for k, s in enumerate(self.tier_stride)))
+        """Mean number of history points summed per (droplet, source droplet) pair and stage
+        (over the residues of the step; a node two tiers share counts once)."""
+        return float(np.mean(self.residue_terms()[0]))
 
     @property
     def period(self) -> int:
@@ -89,8 +89,9 @@ class HistoryPlan:
         """(count [period], lag [period, K] [steps], weight [period, K] [T_F M_e]) of the sum at
         every step s with s % period = r: count[r] terms, lag 0 first, each tier on the grid of
         absolute steps divisible by its stride (aligned to the next tier's grid at its far end),
-        weight = Gregory weight x spacing x exp(-z). count and K are padded to multiples of
-        ``lanes`` with entries of lag 0 and weight 0."""
+        weight = Gregory weight x spacing x exp(-z); a node two tiers share appears once with the
+        sum of their weights. count and K are padded to multiples of ``lanes`` with entries of
+        lag 0 and weight 0."""
         starts, strides = [int(s) for s in self.tier_start], [int(m) for m in self.tier_stride]
         base = self.period * (self.capacity // self.period + 1)  # any step >= capacity will do
         rows = []
@@ -109,7 +110,13 @@ class HistoryPlan:
                 lags.append(lag)
                 weights.append(self.dt * m * w * np.exp(-self.dt * lag))
                 l_start += n * m
-            rows.append((np.concatenate(lags), np.concatenate(weights)))
+            lag, w = np.concatenate(lags), np.concatenate(weights)
+            # a tier's far end is the next tier's first node: one node, both weights
+            shared = np.flatnonzero(np.diff(lag) == 0)
+            w[shared + 1] += w[shared]
+            keep = np.ones(len(lag), dtype=bool)
+            keep[shared] = False
+            rows.append((lag[keep], w[keep]))
         count = np.array([-(-len(lag) // lanes) * lanes for lag, _ in rows], dtype=np.int32)
         lag = np.zeros((self.period, count.max()), dtype=np.int32)
         weight = np.zeros((self.period, count.max()))

@@ -9,8 +9,9 @@ Kernels only.
 
 import warp as wp
 
-from hom.kernels import walker
-from hom.kernels.walker import HistoryQuadrature, mat24d
+from hom.kernels import lanes, walker
+from hom.kernels.lanes import mat24d
+from hom.kernels.walker import HistoryQuadrature
 
 wp.set_module_options(walker.MODULE_OPTIONS)
 
@@ -24,7 +25,7 @@ def _rows(fx: wp.vec4d, fy: wp.vec4d) -> mat24d:
 def push_no_exp(dx: wp.vec4d, dy: wp.vec4d, a: wp.vec4d, q: HistoryQuadrature) -> mat24d:
     """wave_push without its damping exponential."""
     rho2 = wp.cw_mul(dx, dx) + wp.cw_mul(dy, dy)
-    b = walker.bessel_pair4(walker.sqrt4(rho2), q)
+    b = lanes.bessel_pair4(lanes.sqrt4(rho2), q.bessel, q.inv_delta, q.x_table)
     f = b[1] + wp.cw_mul(a + a, b[0])
     return _rows(wp.cw_mul(f, dx), wp.cw_mul(f, dy))
 
@@ -33,7 +34,7 @@ def push_no_exp(dx: wp.vec4d, dy: wp.vec4d, a: wp.vec4d, q: HistoryQuadrature) -
 def push_no_bessel(dx: wp.vec4d, dy: wp.vec4d, a: wp.vec4d, q: HistoryQuadrature) -> mat24d:
     """... and without the Bessel pair (the square root kept)."""
     rho2 = wp.cw_mul(dx, dx) + wp.cw_mul(dy, dy)
-    f = walker.sqrt4(rho2) + a + a
+    f = lanes.sqrt4(rho2) + a + a
     return _rows(wp.cw_mul(f, dx), wp.cw_mul(f, dy))
 
 
@@ -57,14 +58,16 @@ def push_loop_only(dx: wp.vec4d, dy: wp.vec4d, a: wp.vec4d, q: HistoryQuadrature
 
 
 def _probe(summed):
+    """A kernel calling ``summed`` for every (trajectory, droplet) at steps step, step - 1, ...,
+    step - repeats + 1 (each step's lag-0 slot holds that step's positions)."""
     def body(pos: wp.array2d(dtype=wp.vec2d), hist: wp.array3d(dtype=wp.vec2d), step: int,
              q: HistoryQuadrature, repeats: int, out: wp.array2d(dtype=wp.vec2d)):
         b, i = wp.tid()
         acc = wp.vec2d(wp.float64(0.0), wp.float64(0.0))
         for k in range(repeats):
-            # a shift of 1e-12 per repeat keeps the calls distinct (nothing can be hoisted)
-            r = pos[b, i] + wp.vec2d(wp.float64(1e-12) * wp.float64(k), wp.float64(0.0))
-            acc += summed(b, i, r, hist, step, q)
+            # each call sums as at an earlier step (the ring holds those pasts), so the calls
+            # differ (nothing can be hoisted) and walk through the residues as a run does
+            acc += summed(b, i, pos[b, i], hist, step - k, q)
         out[b, i] = acc
 
     return wp.Kernel(body, key=f"probe_{summed.key}")

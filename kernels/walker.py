@@ -15,7 +15,7 @@ nodes and weights repeat with the step modulo the largest stride and are tabulat
 import warp as wp
 
 from hom.kernels import status
-from hom.kernels.bessel import bessel_j0_j1x
+from hom.kernels.lanes import bessel_pair4, exp_neg4, mat24d, sqrt4, vec8d
 
 #: No adjoints are ever taken; a fused multiply-add wherever one fits (as CUDA does by default).
 MODULE_OPTIONS = {"enable_backward": False,
@@ -24,21 +24,6 @@ wp.set_module_options(MODULE_OPTIONS)
 
 STATUS_OK = wp.constant(status.OK)
 STATUS_DIVERGED = wp.constant(status.DIVERGED)
-#: One row of the Bessel table: cubic coefficients of J0 and of J1(x)/x on one interval.
-vec8d = wp.types.vector(length=8, dtype=wp.float64)
-#: Lags per call of a history term: the lanes of a vec4d.
-LANES = 4
-#: Four lags of a two-component quantity: rows x and y (or J0 and J1/x), lanes the lags.
-mat24d = wp.types.matrix(shape=(2, 4), dtype=wp.float64)
-#: Beyond this argument exp_neg4 returns 0 (exp(-40) = 4e-18: below every tolerance of the sum).
-EXP_CUT = 40.0
-#: Nodes per unit of exp_neg4's table exp(-n / EXP_PER_UNIT).
-EXP_PER_UNIT = 64
-_EXP_CUT = wp.constant(wp.float64(EXP_CUT))
-_EXP_PER_UNIT = wp.constant(wp.float64(EXP_PER_UNIT))
-_EXP_SPACING = wp.constant(wp.float64(1.0 / EXP_PER_UNIT))
-
-
 @wp.struct
 class HistoryQuadrature:
     """How the history integral is summed (hom.quadrature.HistoryPlan) and the wave's damping.
@@ -74,85 +59,6 @@ class HistoryQuadrature:
     source_weight: wp.array(dtype=wp.float64)
 
 
-# Four lags ride in the four lanes of a vec4d; written lane by lane, LLVM packs them into
-# SIMD registers (vsqrtpd, vfmadd...pd) where the data allow.
-
-@wp.func
-def lesser(a: wp.float64, b: wp.float64) -> wp.float64:
-    """min(a, b) for numbers that are not NaN (one instruction; wp.min also orders NaNs)."""
-    return wp.where(a < b, a, b)
-
-
-@wp.func
-def greater(a: wp.float64, b: wp.float64) -> wp.float64:
-    """max(a, b) for numbers that are not NaN."""
-    return wp.where(a > b, a, b)
-
-
-@wp.func
-def sqrt4(x: wp.vec4d) -> wp.vec4d:
-    return wp.vec4d(wp.sqrt(x[0]), wp.sqrt(x[1]), wp.sqrt(x[2]), wp.sqrt(x[3]))
-
-
-@wp.func
-def floor4(u: wp.vec4d) -> wp.vec4d:
-    return wp.vec4d(wp.floor(u[0]), wp.floor(u[1]), wp.floor(u[2]), wp.floor(u[3]))
-
-
-@wp.func
-def horner4(t: wp.vec4d, c0: vec8d, c1: vec8d, c2: vec8d, c3: vec8d, o: int) -> wp.vec4d:
-    """Lane by lane, the cubic with coefficients c_lane[o .. o + 3] (t^0 first) at t."""
-    r = wp.vec4d(c0[o + 3], c1[o + 3], c2[o + 3], c3[o + 3])
-    r = wp.vec4d(c0[o + 2], c1[o + 2], c2[o + 2], c3[o + 2]) + wp.cw_mul(t, r)
-    r = wp.vec4d(c0[o + 1], c1[o + 1], c2[o + 1], c3[o + 1]) + wp.cw_mul(t, r)
-    return wp.vec4d(c0[o], c1[o], c2[o], c3[o]) + wp.cw_mul(t, r)
-
-
-@wp.func
-def exp_neg4(x: wp.vec4d, q: HistoryQuadrature) -> wp.vec4d:
-    """Lane by lane exp(-x), x >= 0, without a library call or a branch: exp(-n / EXP_PER_UNIT)
-    from ``q.exp_table`` times the degree-5 Taylor polynomial of exp(-r), r = x - n / EXP_PER_UNIT
-    in [0, 1/64) (relative error < 3e-14); 0 for x >= EXP_CUT, where exp(-x) < 5e-18."""
-    u = wp.vec4d(lesser(x[0], _EXP_CUT), lesser(x[1], _EXP_CUT), lesser(x[2], _EXP_CUT),
-                 lesser(x[3], _EXP_CUT)) * _EXP_PER_UNIT
-    n = floor4(u)
-    r = (u - n) * _EXP_SPACING
-    p = wp.vec4d(wp.float64(1.0 / 120.0))
-    p = wp.vec4d(wp.float64(1.0 / 24.0)) - wp.cw_mul(r, p)
-    p = wp.vec4d(wp.float64(1.0 / 6.0)) - wp.cw_mul(r, p)
-    p = wp.vec4d(wp.float64(0.5)) - wp.cw_mul(r, p)
-    p = wp.vec4d(wp.float64(1.0)) - wp.cw_mul(r, p)
-    p = wp.vec4d(wp.float64(1.0)) - wp.cw_mul(r, p)
-    t = q.exp_table
-    zero = wp.float64(0.0)
-    return wp.vec4d(wp.where(x[0] < _EXP_CUT, t[int(n[0])] * p[0], zero),
-                    wp.where(x[1] < _EXP_CUT, t[int(n[1])] * p[1], zero),
-                    wp.where(x[2] < _EXP_CUT, t[int(n[2])] * p[2], zero),
-                    wp.where(x[3] < _EXP_CUT, t[int(n[3])] * p[3], zero))
-
-
-@wp.func
-def bessel_pair4(x: wp.vec4d, q: HistoryQuadrature) -> mat24d:
-    """Lane by lane (J0(x), J1(x)/x), rows 0 and 1, x >= 0: from the cubic of the interval
-    holding x when all four lanes lie inside the table, else exact (hom.kernels.bessel)."""
-    if greater(greater(x[0], x[1]), greater(x[2], x[3])) < q.x_table:
-        u = x * q.inv_delta
-        k = floor4(u)
-        t = u - k
-        c0 = q.bessel[int(k[0])]
-        c1 = q.bessel[int(k[1])]
-        c2 = q.bessel[int(k[2])]
-        c3 = q.bessel[int(k[3])]
-        j0 = horner4(t, c0, c1, c2, c3, 0)
-        j1x = horner4(t, c0, c1, c2, c3, 4)
-        return mat24d(j0[0], j0[1], j0[2], j0[3], j1x[0], j1x[1], j1x[2], j1x[3])
-    b0 = bessel_j0_j1x(x[0])
-    b1 = bessel_j0_j1x(x[1])
-    b2 = bessel_j0_j1x(x[2])
-    b3 = bessel_j0_j1x(x[3])
-    return mat24d(b0[0], b1[0], b2[0], b3[0], b0[1], b1[1], b2[1], b3[1])
-
-
 @wp.func
 def wave_push(dx: wp.vec4d, dy: wp.vec4d, a: wp.vec4d, q: HistoryQuadrature) -> mat24d:
     """-grad_r of J0(|r - p|) exp(-a |r - p|^2) at r - p = (dx, dy), four lags at once (lanes;
@@ -163,8 +69,8 @@ def wave_push(dx: wp.vec4d, dy: wp.vec4d, a: wp.vec4d, q: HistoryQuadrature) -> 
     d * J1(rho)/rho exactly (exp_neg4(0) = 1).
     """
     rho2 = wp.cw_mul(dx, dx) + wp.cw_mul(dy, dy)
-    b = bessel_pair4(sqrt4(rho2), q)
-    f = wp.cw_mul(b[1] + wp.cw_mul(a + a, b[0]), exp_neg4(wp.cw_mul(a, rho2), q))
+    b = bessel_pair4(sqrt4(rho2), q.bessel, q.inv_delta, q.x_table)
+    f = wp.cw_mul(b[1] + wp.cw_mul(a + a, b[0]), exp_neg4(wp.cw_mul(a, rho2), q.exp_table))
     fx = wp.cw_mul(f, dx)
     fy = wp.cw_mul(f, dy)
     return mat24d(fx[0], fx[1], fx[2], fx[3], fy[0], fy[1], fy[2], fy[3])
@@ -174,9 +80,15 @@ def wave_push(dx: wp.vec4d, dy: wp.vec4d, a: wp.vec4d, q: HistoryQuadrature) -> 
 def wave_height(dx: wp.vec4d, dy: wp.vec4d, a: wp.vec4d, q: HistoryQuadrature) -> mat24d:
     """The wave J0(|r - p|) exp(-a |r - p|^2) at r - p = (dx, dy), four lags at once, in row 0."""
     rho2 = wp.cw_mul(dx, dx) + wp.cw_mul(dy, dy)
-    g = wp.cw_mul(bessel_pair4(sqrt4(rho2), q)[0], exp_neg4(wp.cw_mul(a, rho2), q))
+    g = wp.cw_mul(bessel_pair4(sqrt4(rho2), q.bessel, q.inv_delta, q.x_table)[0], exp_neg4(wp.cw_mul(a, rho2), q.exp_table))
     zero = wp.float64(0.0)
     return mat24d(g[0], g[1], g[2], g[3], zero, zero, zero, zero)
+
+
+@wp.func
+def lane_sum(sx: wp.vec4d, sy: wp.vec4d) -> wp.vec2d:
+    """(sum of sx's lanes, sum of sy's lanes), pairwise."""
+    return wp.vec2d((sx[0] + sx[1]) + (sx[2] + sx[3]), (sy[0] + sy[1]) + (sy[2] + sy[3]))
 
 
 @wp.func
@@ -215,24 +127,43 @@ def history_sum(term):
         rx = wp.vec4d(r[0])
         ry = wp.vec4d(r[1])
         total = wp.vec2d(wp.float64(0.0), wp.float64(0.0))
-        for j in range(n_drop):
-            sx = wp.vec4d(wp.float64(0.0))
-            sy = wp.vec4d(wp.float64(0.0))
+        zero4 = wp.vec4d(wp.float64(0.0))
+        # sources two at a time: one pass over the lags serves both (weights, damping and ring
+        # slots are the same, and eight independent lanes keep the core busy); each keeps its
+        # own sums, added in source order. An odd last source pairs with itself, its twin dropped.
+        for j0 in range(0, n_drop, 2):
+            j1 = wp.min(j0 + 1, n_drop - 1)
+            sx0 = zero4
+            sy0 = zero4
+            sx1 = zero4
+            sy1 = zero4
             for g in range(first, last):
                 # now - lag runs from now down to now - cap + 1: a negative index counts from
                 # the end of the ring (Warp's array indexing), which is the slot of step - lag
                 lag = q.lag[g]
-                p0 = hist[b, j, now - lag[0]]
-                p1 = hist[b, j, now - lag[1]]
-                p2 = hist[b, j, now - lag[2]]
-                p3 = hist[b, j, now - lag[3]]
-                t = term(rx - wp.vec4d(p0[0], p1[0], p2[0], p3[0]), ry - wp.vec4d(p0[1], p1[1], p2[1], p3[1]),
-                         q.damp[g], q)
+                s0 = now - lag[0]
+                s1 = now - lag[1]
+                s2 = now - lag[2]
+                s3 = now - lag[3]
+                a = q.damp[g]
                 w = q.weight[g]
-                sx += wp.cw_mul(w, t[0])
-                sy += wp.cw_mul(w, t[1])
-            acc = wp.vec2d((sx[0] + sx[1]) + (sx[2] + sx[3]), (sy[0] + sy[1]) + (sy[2] + sy[3]))
-            total += source_sign(q, i, j) * acc
+                p0 = hist[b, j0, s0]
+                p1 = hist[b, j0, s1]
+                p2 = hist[b, j0, s2]
+                p3 = hist[b, j0, s3]
+                t = term(rx - wp.vec4d(p0[0], p1[0], p2[0], p3[0]), ry - wp.vec4d(p0[1], p1[1], p2[1], p3[1]), a, q)
+                sx0 += wp.cw_mul(w, t[0])
+                sy0 += wp.cw_mul(w, t[1])
+                p0 = hist[b, j1, s0]
+                p1 = hist[b, j1, s1]
+                p2 = hist[b, j1, s2]
+                p3 = hist[b, j1, s3]
+                t = term(rx - wp.vec4d(p0[0], p1[0], p2[0], p3[0]), ry - wp.vec4d(p0[1], p1[1], p2[1], p3[1]), a, q)
+                sx1 += wp.cw_mul(w, t[0])
+                sy1 += wp.cw_mul(w, t[1])
+            total += source_sign(q, i, j0) * lane_sum(sx0, sy0)
+            if j1 != j0:
+                total += source_sign(q, i, j1) * lane_sum(sx1, sy1)
         return total
 
     return summed

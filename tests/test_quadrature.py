@@ -42,3 +42,28 @@ def test_auto_tiers_are_valid_plans():
 def test_tiers_too_close_are_rejected():
     with pytest.raises(ValueError, match="too soon"):
         history_plan(dt=1 / 16, window=20.0, memory=6.0, tiers=[(0.0, 1), (0.1, 2)])
+
+
+
+@pytest.mark.parametrize("dt", [1 / 16, 1 / 64])
+@pytest.mark.parametrize("omega", [0.5, 1.0, 1.7])
+def test_every_residue_integrates_the_history_to_its_closed_form(dt, omega):
+    # the per-residue node tables the kernels read: at every step the nodes start at lag 0, rise
+    # strictly (a node shared by two tiers appears once, with both weights), sit on the grid of
+    # absolute steps of their tier's stride, and integrate exp(-z) cos(w z) over the window to
+    # the tiers' tolerance (closed form: Re (1 - exp(-(1 - i w) Z)) / (1 - i w))
+    plan = history_plan(dt=dt, window=20.0, memory=10.0,
+                        tiers=auto_tiers(dt=dt, window=20.0, speed=1.1, tol=1e-4))
+    count, lag, weight = plan.residue_terms()
+    padded, lag4, weight4 = plan.residue_terms(lanes=4)
+    assert np.all(padded % 4 == 0) and np.all((padded >= count) & (padded < count + 4))
+    for res in range(plan.period):
+        lags, w = lag[res, : count[res]], weight[res, : count[res]]
+        assert lags[0] == 0 and np.all(np.diff(lags) > 0) and lags[-1] < plan.capacity
+        assert np.all(weight[res, count[res]:] == 0) and np.all(weight4[res, count[res]:] == 0)
+        step = plan.period * 1000 + res
+        gaps = np.diff(lags)
+        assert set(gaps) <= set(plan.tier_stride.tolist()) and np.all((step - lags[1:]) % gaps == 0)
+        c = complex(1.0, -omega)
+        exact = ((1 - np.exp(-c * lags[-1] * dt)) / c).real
+        assert abs(w @ np.cos(omega * lags * dt) - exact) < 1e-4 / (1 + omega**2)
