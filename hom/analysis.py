@@ -224,7 +224,8 @@ def representatives(ds: xr.Dataset, *, include_unresolved: bool = False) -> dict
 def compare_sweeps(a: xr.Dataset, b: xr.Dataset) -> dict:
     """Two paired sweeps (same config and seed, e.g. before and after a change) outcome by outcome
     and class by class: runs, outcomes that differ, the largest |P_a - P_b| and that over its
-    binomial error (errors of the two added in quadrature), overall and per point."""
+    binomial error (errors of the two added in quadrature), overall and per point; and each run
+    whose outcome differs (point, tau, realisation, class in a, class in b)."""
     pa, pb = probabilities(a), probabilities(b)
     dp = np.abs(pa.probability - pb.probability)
     sigma = np.sqrt(pa.error**2 + pb.error**2)
@@ -234,9 +235,16 @@ def compare_sweeps(a: xr.Dataset, b: xr.Dataset) -> dict:
     def worst(r):
         return float(r.max()) if np.isfinite(r).any() else 0.0
 
-    differ = a.outcome.values != b.outcome.values
+    oa = a.outcome.transpose("point", "tau", "realisation").values
+    ob = b.outcome.transpose("point", "tau", "realisation").values
+    differ = oa != ob
+    names = {int(o): o.name.lower() for o in Outcome}
+    listed = [{"point": str(a.point_name.values[k]), "tau": float(a.tau.values[t]),
+               "realisation": int(a.realisation.values[r]), "a": names.get(int(oa[k, t, r]), "?"),
+               "b": names.get(int(ob[k, t, r]), "?")}
+              for k, t, r in zip(*np.nonzero(differ))]
     out = {"runs": int(a.outcome.size), "outcomes_differ": int(differ.sum()), "max_abs_dp": float(dp.max()),
-           "max_dp_over_sigma": worst(ratio), "per_point": {}}
+           "max_dp_over_sigma": worst(ratio), "per_point": {}, "differences": listed}
     for k, name in enumerate(a.point_name.values):
         out["per_point"][str(name)] = {"outcomes_differ": int(differ[k].sum()), "max_abs_dp": float(dp.isel(point=k).max()),
                                        "max_dp_over_sigma": worst(ratio.isel(point=k))}

@@ -3,8 +3,10 @@
 Times the engine on a HOM launch at point-C-like parameters (64 trajectories, every core) with
 the brute-force history sum and with the tiered sum, and the plain-numpy reference of
 hom.reference at the same dt and history window, all in one run. Reports the median of
-repeats: trajectories/s (for a t = 250 run), per core, history terms/s, the share of wall time
-spent in the step kernel, the ratio to numpy, and the CPU's physical ceiling in terms/s.
+repeats: trajectories/s (for a t = 250 run), per core, history terms/s, ns per term, the share
+of wall time spent in the step kernel, the ratio to numpy, and the fraction of the CPU's peak
+double-precision rate the terms reach (FLOPS_PER_TERM). ``--breakdown`` adds what each piece
+of a term costs, from the variants of hom.kernels.probe on one core.
 """
 
 from __future__ import annotations
@@ -34,13 +36,14 @@ BENCH_D_HAT = 0.13
 
 #: Floating-point operations of one history term (one lane of kernels/walker.py wave_push and
 #: its share of history_sum), a fused multiply-add counted as 2, a square root as 1, floors,
-#: comparisons, selects and conversions as 0 (README "Performance" derives them line by line):
-#: separation 2, rho^2 3, sqrt 1, Bessel pair 15 (index 1, fraction 1, two cubics 12, range test
-#: 1), damping factor 4, exponential 15 (clamp and scale 2, fraction 2, degree-5 polynomial 10,
-#: table factor 1), product 1, x and y 2, weighted accumulation 4. The brute-force path's exact
-#: Bessel pair (hom.kernels.bessel) replaces the 15 by about 140 (two Clenshaw sums of degree 14
-#: below x = 8; above, four of degree 10, a division, a square root, a sine and a cosine).
-FLOPS_PER_TERM = {"table": 47.0, "exact": 172.0}
+#: selects and conversions as 0 (README "Performance" derives them line by line): separation 2,
+#: rho^2 3, square root 1, Bessel pair 15 (range test 1, index 1, fraction 1, two cubics 12),
+#: J1/rho + 2 a J0 3, exponent 1, exponential 17 (range test 1, degree-8 polynomial 16; the
+#: table path where the exponent exceeds 1/8 has 16), damping product 1, x and y 2, weighted
+#: accumulation 4. The brute-force path's exact Bessel pair (hom.kernels.bessel) replaces the
+#: 15 by about 140 (two Clenshaw sums of degree 14 below x = 8; above, four of degree 10, two
+#: divisions, a square root, and a sine and a cosine counted as 20 each).
+FLOPS_PER_TERM = {"table": 49.0, "exact": 174.0}
 #: Double-precision flops per cycle and core: 2 FMA units x (8 lanes with AVX-512, 4 with AVX2) x 2.
 FLOPS_PER_CYCLE = {"avx512f": 32.0, "avx2": 16.0}
 

@@ -114,10 +114,17 @@ def decided(pos: np.ndarray, vel: np.ndarray, params, *, history: float = 20.0,
     """Pairs [trajectory] that can no longer rebind by the bound above (False where it does not
     apply). pos, vel [trajectory, 2, 2]; params: ModelParams or DropletParams; split_done
     [trajectory, 2] (0/1) with the splitter on."""
+    safe = np.zeros(pos.shape[0], dtype=bool)
     if pos.shape[1] != 2 or covers(params, pos.shape[1]) is not None:
-        return np.zeros(pos.shape[0], dtype=bool)
-    b, speeds, w, d = turn_bounds(pos, vel, params, history)
-    safe = (d >= STOP_MIN_DISTANCE) & np.all(b <= STOP_MAX_LINEAR_TURN, axis=1) & ((speeds * b).sum(axis=1) < w)
+        return safe
+    rel = pos[:, 1] - pos[:, 0]
+    d = np.linalg.norm(rel, axis=-1)
+    # only pairs far apart and receding can pass: bound those alone (the same numbers, less work)
+    far = (d >= STOP_MIN_DISTANCE) & (np.einsum("ni,ni->n", rel, vel[:, 1] - vel[:, 0]) > 0)
+    if not far.any():
+        return safe
+    b, speeds, w, d = turn_bounds(pos[far], vel[far], params, history)
+    safe[far] = (d >= STOP_MIN_DISTANCE) & np.all(b <= STOP_MAX_LINEAR_TURN, axis=1) & ((speeds * b).sum(axis=1) < w)
     if split_halfwidth > 0.0:
         done = np.zeros(pos.shape[:2], dtype=int) if split_done is None else split_done
         safe &= ~splitter_ahead(pos, vel, done, split_halfwidth)

@@ -119,6 +119,7 @@ class Ensemble:
         self.step = cap  # absolute step index of t = 0 (keeps ring indices non-negative)
         self.step0 = cap
         self._kernel = walker.advance_heun
+        self._step_cmd = None
         dev = device
         self.pos = wp.array(positions, dtype=wp.vec2d, device=dev)
         self.vel = wp.array(velocities, dtype=wp.vec2d, device=dev)
@@ -150,16 +151,21 @@ class Ensemble:
         """Advance every trajectory by n_steps time steps (one kernel launch)."""
         if n_steps <= 0:
             return
-        wp.launch(
-            self._kernel,
-            dim=self.n_traj,
-            inputs=[
-                self.pos, self.vel, self.hist, self.force0, self.pos_pred, self.vel_pred,
-                self.status, self.split_flip, self.split_done, self.step, n_steps,
-                self._kappa, self._beta, self._quadrature, self.speed_limit, self.split_halfwidth,
-            ],
-            device=self.device,
-        )
+        if self._step_cmd is None:  # recorded once: a replay skips packing the arguments again
+            self._step_cmd = wp.launch(
+                self._kernel,
+                dim=self.n_traj,
+                inputs=[
+                    self.pos, self.vel, self.hist, self.force0, self.pos_pred, self.vel_pred,
+                    self.status, self.split_flip, self.split_done, self.step, n_steps,
+                    self._kappa, self._beta, self._quadrature, self.speed_limit, self.split_halfwidth,
+                ],
+                device=self.device,
+                record_cmd=True,
+            )
+        self._step_cmd.set_param_by_name("step0", self.step)
+        self._step_cmd.set_param_by_name("n_steps", n_steps)
+        self._step_cmd.launch()
         self.step += n_steps
 
     def _quadrature_for(self, numerics: Numerics | None):
