@@ -32,6 +32,12 @@ BESSEL_TABLE_RANGE = 512.0  # [1/k_F]; beyond it the exact functions are used
 DEFAULT_HISTORY = 20.0
 #: A trajectory faster than this many free speeds (or NaN) is marked diverged and frozen.
 SPEED_LIMIT_FACTOR = 20.0
+#: Trajectories per kernel launch when run.launch_trajectories is 0 (auto): whole chunks of one
+#: point batched up to this many. On the CPU a launch's segments between early-stop checks and
+#: records each cost Python time, so a few chunks per launch amortise it (a point-C sweep of 760
+#: runs: 6.3 s instead of 7.9 s; the dataset is the same for any batching).
+CPU_LAUNCH_TRAJECTORIES = 96
+GPU_LAUNCH_TRAJECTORIES = 65536
 #: Allowed ranges (the config schema and Numerics check the same).
 DT_RANGE = (0.0, 0.5)
 HISTORY_RANGE = (1.0, 100.0)

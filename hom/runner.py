@@ -20,13 +20,12 @@ from hom.config import SweepConfig, resolve
 from hom.device import default_threads, device_summary, init_warp
 from hom.engine import run_batch
 from hom.errors import ConfigError
+from hom.numerics import CPU_LAUNCH_TRAJECTORIES, GPU_LAUNCH_TRAJECTORIES
 from hom.params import DropletParams
 from hom.plan import (Chunk, chunk_launch, early_stop_notes, phase_signs, plan_chunks, point_params, record_marks,
                       run_numerics, splitter_halfwidth)
 from hom.store import OutputLock, PartStore, assemble, git_commit, write_netcdf
 
-#: Trajectories per launch on a CUDA device when run.launch_trajectories is 0 (auto).
-GPU_LAUNCH_TRAJECTORIES = 65536
 
 
 def step_chunks(cfg: SweepConfig, chunks: list[Chunk], marks: list[int], *, early_stop: bool,
@@ -79,9 +78,9 @@ def run_chunk(config_json: str, chunk: Chunk, threads: int | None = None) -> dic
 
 def launch_groups(cfg: SweepConfig, todo: list[Chunk]) -> list[list[Chunk]]:
     """Chunks batched into launches: consecutive chunks of one point, up to run.launch_trajectories
-    trajectories (0: one chunk per launch on the CPU, GPU_LAUNCH_TRAJECTORIES on a GPU)."""
+    trajectories (0: CPU_LAUNCH_TRAJECTORIES on the CPU, GPU_LAUNCH_TRAJECTORIES on a GPU)."""
     run = cfg.section("run")
-    size = run["launch_trajectories"] or (GPU_LAUNCH_TRAJECTORIES if run["device"] != "cpu" else 0)
+    size = run["launch_trajectories"] or (GPU_LAUNCH_TRAJECTORIES if run["device"] != "cpu" else CPU_LAUNCH_TRAJECTORIES)
     groups: list[list[Chunk]] = []
     for c in todo:
         last = groups[-1] if groups else None

@@ -68,7 +68,8 @@ SCHEMA: dict[str, dict[str, Key]] = {
                       choices=numerics.BESSEL),
         "device": Key(str, "cpu", "", "cpu, cuda:N", "Warp device"),
         "launch_trajectories": Key(int, 0, "", "[0, 10000000]", "trajectories per kernel launch, whole chunks of one "
-                                   "point batched (0: one chunk on the CPU, 65536 on a GPU)", 0, 10_000_000),
+                                   f"point batched (0: up to {numerics.CPU_LAUNCH_TRAJECTORIES} on the CPU, "
+                                   f"{numerics.GPU_LAUNCH_TRAJECTORIES} on a GPU)", 0, 10_000_000),
         "early_stop": Key(bool, True, "", "true, false", "stop pairs that can no longer rebind "
                           "(docs/model.md section 5.3; outcomes unchanged)"),
     },
