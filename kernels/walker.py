@@ -4,8 +4,11 @@ Conventions: float64 throughout; lengths in 1/k_F, time in T_F * M_e.
 One thread owns one trajectory and steps all of its droplets, so a launch advances a whole batch
 and trajectories never share memory (results do not depend on how a batch is split).
 
-History layout: ``hist[b, j, s % cap]`` is droplet j's position at absolute step s. At the start
-of step n the ring holds steps n-1 ... n-cap. The history integral over past lags l (z = l dt) is
+History layout: ``hist[b, j, s % cap]`` is droplet j's position at absolute step s. A sum at
+step n reads lags 1 ... cap - 1 (steps n-1 ... n-cap+1) and, as its lag 0, slot n % cap, which
+is beyond every lag and takes the positions the sum evaluates at: advance_heun writes the
+positions there before the predictor and the predicted ones into slot (n+1) % cap before the
+corrector; stamp_now does it before a force or height evaluation. The history integral over past lags l (z = l dt) is
 an end-corrected (Gregory) trapezoid sum on tiers of growing spacing (hom.quadrature): the newest
 lags at every step, older ones on grids of absolute steps divisible by the tier's stride, so the
 nodes of a tier never move as time advances. One tier of stride 1 is the brute-force sum. The
@@ -24,6 +27,8 @@ wp.set_module_options(MODULE_OPTIONS)
 
 STATUS_OK = wp.constant(status.OK)
 STATUS_DIVERGED = wp.constant(status.DIVERGED)
+
+
 @wp.struct
 class HistoryQuadrature:
     """How the history integral is summed (hom.quadrature.HistoryPlan) and the wave's damping.
