@@ -123,8 +123,8 @@ def decided(pos: np.ndarray, vel: np.ndarray, params, *, history: float = 20.0,
     far = (d >= STOP_MIN_DISTANCE) & (np.einsum("ni,ni->n", rel, vel[:, 1] - vel[:, 0]) > 0)
     if not far.any():
         return safe
-    b, speeds, w, d = turn_bounds(pos[far], vel[far], params, history)
-    safe[far] = (d >= STOP_MIN_DISTANCE) & np.all(b <= STOP_MAX_LINEAR_TURN, axis=1) & ((speeds * b).sum(axis=1) < w)
+    b, speeds, w, _ = turn_bounds(pos[far], vel[far], params, history)
+    safe[far] = np.all(b <= STOP_MAX_LINEAR_TURN, axis=1) & ((speeds * b).sum(axis=1) < w)
     if split_halfwidth > 0.0:
         done = np.zeros(pos.shape[:2], dtype=int) if split_done is None else split_done
         safe &= ~splitter_ahead(pos, vel, done, split_halfwidth)

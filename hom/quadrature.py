@@ -61,8 +61,8 @@ class HistoryPlan:
     """Tiers, weights and ring size of the history quadrature.
 
     dt [T_F M_e]; tier_start: nominal first lag of each tier [steps]; tier_stride: spacing of
-    each tier [steps], each dividing the next; n_last: intervals of the last tier; corr: end
-    correction; inv_zeps[l] = 1 / (l dt + 1/M_e); capacity: ring length [steps].
+    each tier [steps], each dividing the next; n_last: intervals of the last tier;
+    inv_zeps[l] = 1 / (l dt + 1/M_e); capacity: ring length [steps].
     """
 
     dt: float
@@ -70,7 +70,6 @@ class HistoryPlan:
     tier_start: np.ndarray
     tier_stride: np.ndarray
     n_last: int
-    corr: np.ndarray
     inv_zeps: np.ndarray
     capacity: int
 
@@ -177,7 +176,6 @@ def history_plan(*, dt: float, window: float, memory: float, tiers) -> HistoryPl
         tier_start=np.array(starts, dtype=np.int32),
         tier_stride=np.array(strides, dtype=np.int32),
         n_last=n_last,
-        corr=end_correction(),
         inv_zeps=1.0 / (lags + 1.0 / memory),
         capacity=capacity,
     )

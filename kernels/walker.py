@@ -91,6 +91,17 @@ def wave_height(dx: wp.vec4d, dy: wp.vec4d, a: wp.vec4d, q: HistoryQuadrature) -
 
 
 @wp.func
+def separations4(r: wp.vec2d, hist: wp.array3d(dtype=wp.vec2d), b: int, j: int, slots: wp.vec4i) -> mat24d:
+    """r - (droplet j's positions in ring slots ``slots``), four lags at once: rows x and y."""
+    p0 = hist[b, j, slots[0]]
+    p1 = hist[b, j, slots[1]]
+    p2 = hist[b, j, slots[2]]
+    p3 = hist[b, j, slots[3]]
+    return mat24d(r[0] - p0[0], r[0] - p1[0], r[0] - p2[0], r[0] - p3[0],
+                  r[1] - p0[1], r[1] - p1[1], r[1] - p2[1], r[1] - p3[1])
+
+
+@wp.func
 def lane_sum(sx: wp.vec4d, sy: wp.vec4d) -> wp.vec2d:
     """(sum of sx's lanes, sum of sy's lanes), pairwise."""
     return wp.vec2d((sx[0] + sx[1]) + (sx[2] + sx[3]), (sy[0] + sy[1]) + (sy[2] + sy[3]))
@@ -129,8 +140,6 @@ def history_sum(term):
         first = res * q.width
         last = first + q.blocks[res]
         now = step % cap
-        rx = wp.vec4d(r[0])
-        ry = wp.vec4d(r[1])
         total = wp.vec2d(wp.float64(0.0), wp.float64(0.0))
         zero4 = wp.vec4d(wp.float64(0.0))
         # sources two at a time: one pass over the lags serves both (weights, damping and ring
@@ -145,25 +154,15 @@ def history_sum(term):
             for g in range(first, last):
                 # now - lag runs from now down to now - cap + 1: a negative index counts from
                 # the end of the ring (Warp's array indexing), which is the slot of step - lag
-                lag = q.lag[g]
-                s0 = now - lag[0]
-                s1 = now - lag[1]
-                s2 = now - lag[2]
-                s3 = now - lag[3]
+                slots = wp.vec4i(now) - q.lag[g]
                 a = q.damp[g]
                 w = q.weight[g]
-                p0 = hist[b, j0, s0]
-                p1 = hist[b, j0, s1]
-                p2 = hist[b, j0, s2]
-                p3 = hist[b, j0, s3]
-                t = term(rx - wp.vec4d(p0[0], p1[0], p2[0], p3[0]), ry - wp.vec4d(p0[1], p1[1], p2[1], p3[1]), a, q)
+                d = separations4(r, hist, b, j0, slots)
+                t = term(d[0], d[1], a, q)
                 sx0 += wp.cw_mul(w, t[0])
                 sy0 += wp.cw_mul(w, t[1])
-                p0 = hist[b, j1, s0]
-                p1 = hist[b, j1, s1]
-                p2 = hist[b, j1, s2]
-                p3 = hist[b, j1, s3]
-                t = term(rx - wp.vec4d(p0[0], p1[0], p2[0], p3[0]), ry - wp.vec4d(p0[1], p1[1], p2[1], p3[1]), a, q)
+                d = separations4(r, hist, b, j1, slots)
+                t = term(d[0], d[1], a, q)
                 sx1 += wp.cw_mul(w, t[0])
                 sy1 += wp.cw_mul(w, t[1])
             total += source_sign(q, i, j0) * lane_sum(sx0, sy0)
