@@ -19,16 +19,14 @@ import numpy as np
 from hom.cf import LAMBDA_F
 
 from hom.errors import DatasetError, HomError, ParameterError
-from hom.rerun import Frames, find_run, record_frames
-from hom.store import open_sweep
 
 #: Colour levels of the wave (a contour-like map keeps GIFs to a few hundred kB).
 LEVELS = 10
 
 
-def write_animation(frames: Frames, out, *, fps: int = 12, size_px: int = 280) -> Path:
-    """Draw the frames (wave in a fixed colour range, droplets as dots, paths so far as lines)
-    and write a GIF (Pillow) or, for .mp4 with ffmpeg installed, an MP4."""
+def write_animation(frames, out, *, fps: int = 12, size_px: int = 280) -> Path:
+    """Draw the frames (:class:`hom.rerun.Frames`: wave in a fixed colour range, droplets as
+    dots, paths so far as lines) and write a GIF (Pillow) or, for .mp4 with ffmpeg installed, an MP4."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -101,6 +99,9 @@ def main(argv=None) -> int:
 def run(args: argparse.Namespace, *, prog: str = "hom animate") -> int:
     """Write the animation of parsed arguments; returns the exit status."""
     try:
+        from hom.rerun import find_run, record_frames
+        from hom.store import open_sweep
+
         ds = open_sweep(args.dataset)
         which = find_run(ds, point=args.point, tau=args.tau, realisation=args.realisation, angle=args.angle)
         if args.every <= 0 or args.fps < 1 or args.size < 64 or args.grid < 8:

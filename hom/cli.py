@@ -12,17 +12,24 @@ import sys
 from pathlib import Path
 
 from hom import animate, bench, sweep
-from hom.analysis import compare_sweeps, summary_text
 from hom.errors import HomError
-from hom.store import open_sweep
+
+# the dataset commands import the analysis stack (xarray) when they run: `hom sweep` starts
+# stepping without it (hom.runner loads it beside the kernels)
 
 
 def _summary(args) -> int:
+    from hom.analysis import summary_text
+    from hom.store import open_sweep
+
     print(summary_text(open_sweep(args.dataset)))
     return 0
 
 
 def _compare(args) -> int:
+    from hom.analysis import compare_sweeps
+    from hom.store import open_sweep
+
     result = compare_sweeps(open_sweep(args.a), open_sweep(args.b))
     print(json.dumps(result, indent=1))
     return 1 if args.strict and result["outcomes_differ"] else 0
@@ -30,6 +37,7 @@ def _compare(args) -> int:
 
 def _explain(args) -> int:
     from hom.rerun import explain_report, explain_text
+    from hom.store import open_sweep
 
     report = explain_report(open_sweep(args.dataset), point=args.point)
     print(explain_text(report))

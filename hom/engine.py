@@ -7,10 +7,10 @@ from __future__ import annotations
 
 import math
 from concurrent.futures import ThreadPoolExecutor
+from typing import TYPE_CHECKING
 
 import numpy as np
 import warp as wp
-import xarray as xr
 
 from hom import early_stop as early_stop_rule
 from hom import variables
@@ -22,6 +22,9 @@ from hom.numerics import (BESSEL_TABLE_SPACING, DEFAULT_BESSEL, DEFAULT_DT, DEFA
                           DEFAULT_TOL, SPEED_LIMIT_FACTOR, Numerics, bessel_cubics, record_schedule)
 from hom.params import DropletParams, ModelParams
 from hom.quadrature import HistoryPlan
+
+if TYPE_CHECKING:  # imported where used: a sweep steps without it (hom.store.load_writer)
+    import xarray as xr
 
 __all__ = ["Ensemble", "Numerics", "run_batch", "simulate", "trajectories_dataset", "quadrature_struct"]
 
@@ -379,9 +382,11 @@ def _params_attrs(params) -> dict:
 def trajectories_dataset(pos, vel, status, times, params: ModelParams, numerics: Numerics) -> xr.Dataset:
     """Trajectories as a Dataset: x, y, vx, vy [trajectory, droplet, time] and status
     [trajectory] (attributes from :mod:`hom.variables`); parameters and numerics as attributes."""
+    import xarray as xr
+
     dims = ("trajectory", "droplet", "time")
     data = {"x": pos[..., 0], "y": pos[..., 1], "vx": vel[..., 0], "vy": vel[..., 1]}
-    ds = xr.Dataset(
+    return xr.Dataset(
         {name: (dims, value, variables.attrs(name)) for name, value in data.items()}
         | {"status": ("trajectory", status.astype(np.int8), variables.attrs("status"))},
         coords={
@@ -391,4 +396,3 @@ def trajectories_dataset(pos, vel, status, times, params: ModelParams, numerics:
         },
         attrs={**_params_attrs(params), **{f"numerics_{k}": v for k, v in numerics.as_dict().items()}},
     )
-    return ds

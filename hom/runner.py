@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import sys
+import threading
 from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from pathlib import Path
 from typing import Callable
@@ -24,7 +25,7 @@ from hom.numerics import CPU_LAUNCH_TRAJECTORIES, GPU_LAUNCH_TRAJECTORIES
 from hom.params import DropletParams
 from hom.plan import (Chunk, chunk_launch, early_stop_notes, phase_signs, plan_chunks, point_params, record_marks,
                       run_numerics, splitter_halfwidth)
-from hom.store import OutputLock, PartStore, assemble, git_commit, write_netcdf
+from hom.store import OutputLock, PartStore, assemble, git_commit, load_writer, write_netcdf
 
 
 
@@ -76,9 +77,11 @@ def run_chunk(config_json: str, chunk: Chunk, threads: int | None = None) -> dic
     return run_chunks(config_json, [chunk], threads)[0]
 
 
-def launch_groups(cfg: SweepConfig, todo: list[Chunk]) -> list[list[Chunk]]:
+def launch_groups(cfg: SweepConfig, todo: list[Chunk], *, threads: int = 1) -> list[list[Chunk]]:
     """Chunks batched into launches: consecutive chunks of one point, up to run.launch_trajectories
-    trajectories (0: CPU_LAUNCH_TRAJECTORIES on the CPU, GPU_LAUNCH_TRAJECTORIES on a GPU)."""
+    trajectories (0: CPU_LAUNCH_TRAJECTORIES on the CPU, GPU_LAUNCH_TRAJECTORIES on a GPU). With
+    several threads the last ``threads`` launches are split into one chunk each, so the threads
+    finish closer together (a thread that runs out of launches idles until the others end)."""
     run = cfg.section("run")
     size = run["launch_trajectories"] or (GPU_LAUNCH_TRAJECTORIES if run["device"] != "cpu" else CPU_LAUNCH_TRAJECTORIES)
     groups: list[list[Chunk]] = []
@@ -88,6 +91,8 @@ def launch_groups(cfg: SweepConfig, todo: list[Chunk]) -> list[list[Chunk]]:
             last.append(c)
         else:
             groups.append([c])
+    if threads > 1 and len(groups) > threads:
+        groups = groups[:-threads] + [[c] for group in groups[-threads:] for c in group]
     return groups
 
 
@@ -146,16 +151,29 @@ def _run_locked(cfg, out, *, workers, scheduler, resume, progress, threads, comm
         on_saved(chunk)
 
     config_json = cfg.to_json()
+    # the writer's imports run beside the kernels (which release the GIL), not after them
+    writer = threading.Thread(target=_load_writer_quietly, name="hom-load-writer", daemon=True)
+    writer.start()
     try:
         if scheduler or workers:
             _run_dask(config_json, todo, save, workers=workers, scheduler=scheduler, device=device)
         else:
-            _run_embedded(config_json, launch_groups(cfg, todo), save, threads=threads, device=device)
+            threads = threads or (default_threads() if device == "cpu" else 1)
+            _run_embedded(config_json, launch_groups(cfg, todo, threads=threads), save, threads=threads,
+                          device=device)
     finally:
         bar.close()
+    writer.join()
     write_netcdf(assemble(cfg, parts, chunks, command=command, commit=commit), out)
     parts.remove()
     return out
+
+
+def _load_writer_quietly() -> None:
+    try:
+        load_writer()
+    except Exception:  # noqa: BLE001  (assemble imports again and reports what is missing)
+        pass
 
 
 def _run_embedded(config_json, groups, save, *, threads, device):

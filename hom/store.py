@@ -1,5 +1,8 @@
 """Where a sweep's results live: finished chunks beside the output (``OUT.parts/``), the output
 lock, the assembled Dataset, its netCDF file (written atomically) and reading it back.
+
+xarray is imported where a Dataset is built or read, so a sweep starts stepping without it
+(:func:`load_writer` loads it on a spare thread meanwhile).
 """
 
 from __future__ import annotations
@@ -15,15 +18,18 @@ import subprocess
 import sys
 import tempfile
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
 from hom import __version__, variables
 from hom.classify import Outcome
 from hom.config import SweepConfig
 from hom.errors import ConfigError, DatasetError, StorageError
 from hom.plan import Chunk, record_marks
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 #: The paper hom follows. A journal reference could not be checked here, so only the arXiv one.
 REFERENCE = ("R. N. Valani, A. C. Slim and T. Simula, Hong-Ou-Mandel-like two-droplet correlations, "
@@ -189,6 +195,8 @@ def assemble(cfg: SweepConfig, parts: PartStore, chunks: list[Chunk], *, command
     """Gather every chunk into one Dataset with dims (point[, angle], tau, realisation[, droplet,
     time]) and the attributes of :mod:`hom.variables`; ``commit``: the code's git commit when
     the sweep started."""
+    import xarray as xr
+
     n_p, n_t, n_r = len(cfg.points), len(cfg.taus), cfg.section("run")["realisations"]
     angles = cfg.angles
     shape = (n_p, len(angles), n_t, n_r) if angles else (n_p, n_t, n_r)
@@ -259,6 +267,17 @@ def provenance(cfg: SweepConfig, *, command: str = "", commit: str | None = None
     }
 
 
+def load_writer() -> None:
+    """Import what building and writing a Dataset needs (xarray, pandas, netCDF4, and dask.array,
+    which xarray imports when it first builds a variable, if dask is installed): about a second
+    of imports that a sweep does on a spare thread while its kernels step (they release the
+    GIL), instead of after them."""
+    import netCDF4  # noqa: F401
+    import xarray as xr
+
+    xr.Variable("x", np.zeros(1))
+
+
 def write_netcdf(ds: xr.Dataset, out: Path) -> None:
     """Write a Dataset as compressed netCDF4 (text as char arrays), to a temporary file beside
     ``out`` renamed into place, so a reader never sees half a file.
@@ -300,6 +319,8 @@ def open_sweep(path) -> xr.Dataset:
         The Dataset (dims point[, angle], tau, realisation[, droplet, time]; see README "The
         dataset"). A missing, corrupt or foreign file raises a one-line DatasetError.
     """
+    import xarray as xr
+
     path = Path(path)
     if not path.exists():
         raise DatasetError(f"{str(path)!r}: no such file")

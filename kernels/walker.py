@@ -15,14 +15,29 @@ nodes of a tier never move as time advances. One tier of stride 1 is the brute-f
 nodes and weights repeat with the step modulo the largest stride and are tabulated on the host.
 """
 
+import re
+
 import warp as wp
 
 from hom.kernels import status
 from hom.kernels.lanes import bessel_pair4, exp_neg4, mat24d, sqrt4, vec8d
 
-#: No adjoints are ever taken; a fused multiply-add wherever one fits (as CUDA does by default).
-MODULE_OPTIONS = {"enable_backward": False,
-                  "cpu_compiler_flags": (wp.config.cpu_compiler_flags or "-march=native") + " -ffp-contract=fast"}
+#: Depth to which LLVM's SLP vectorizer follows a chain of operations when packing lanes into
+#: SIMD registers. Warp's default CPU flags cap it at 4, which leaves most of a history term's
+#: lane arithmetic scalar; 24 packs more of it (8-12 % faster per term, the same numbers bit for
+#: bit; README "Performance").
+SLP_DEPTH = 24
+
+
+def cpu_flags(flags: str | None, slp_depth: int = SLP_DEPTH) -> str:
+    """Warp's CPU compiler flags with the SLP vectorizer's depth set to ``slp_depth`` and fused
+    multiply-adds wherever one fits (as CUDA does by default)."""
+    flags = re.sub(r"\s*-mllvm=-slp-recursion-max-depth=\d+", "", flags or "-march=native")
+    return f"{flags} -mllvm=-slp-recursion-max-depth={slp_depth} -ffp-contract=fast"
+
+
+#: No adjoints are ever taken.
+MODULE_OPTIONS = {"enable_backward": False, "cpu_compiler_flags": cpu_flags(wp.config.cpu_compiler_flags)}
 wp.set_module_options(MODULE_OPTIONS)
 
 STATUS_OK = wp.constant(status.OK)

@@ -20,7 +20,7 @@ def tiny_nc(tmp_path_factory):
 
 
 def test_frames_follow_the_rerun_of_the_sweep(tiny_nc):
-    from hom.animate import find_run, record_frames
+    from hom.rerun import find_run, record_frames
 
     ds = open_sweep(tiny_nc)
     run = find_run(ds, point="C", tau=0.98, realisation=1)
