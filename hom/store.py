@@ -268,14 +268,15 @@ def provenance(cfg: SweepConfig, *, command: str = "", commit: str | None = None
 
 
 def load_writer() -> None:
-    """Import what building and writing a Dataset needs (xarray, pandas, netCDF4, and dask.array,
-    which xarray imports when it first builds a variable, if dask is installed): about a second
-    of imports that a sweep does on a spare thread while its kernels step (they release the
-    GIL), instead of after them."""
-    import netCDF4  # noqa: F401
+    """Build and write a one-value Dataset to a scratch file: the first Dataset a process builds
+    and writes costs about a second of imports (xarray, pandas, netCDF4, and, when dask is
+    installed, dask.array and distributed, which xarray consults on first use), which a sweep
+    pays on a spare thread while its kernels step (they release the GIL), not after them."""
     import xarray as xr
 
-    xr.Variable("x", np.zeros(1))
+    with tempfile.TemporaryDirectory() as scratch:
+        write_netcdf(xr.Dataset({"x": ("x", np.zeros(1), {"long_name": "scratch", "units": "1"})}),
+                     Path(scratch) / "scratch.nc")
 
 
 def write_netcdf(ds: xr.Dataset, out: Path) -> None:
