@@ -476,6 +476,36 @@ def test_batched_launches_equal_chunk_by_chunk(tiny_run, tmp_path):
         np.testing.assert_array_equal(batched[name].values, single[name].values)
 
 
+def test_threaded_launches_end_one_chunk_each():
+    """With two threads the last two launches are split into their chunks; every chunk stays in
+    one launch, in order."""
+    from hom.plan import plan_chunks
+    from hom.runner import launch_groups
+
+    cfg = load_preset("tiny").with_overrides(output={"chunk_size": 1}, run={"launch_trajectories": 2})
+    chunks = plan_chunks(cfg)
+    one, two = launch_groups(cfg, chunks), launch_groups(cfg, chunks, threads=2)
+    assert [len(g) for g in one] == [2, 2] and [len(g) for g in two] == [2, 2]  # 2 launches: nothing to split
+    cfg = cfg.with_overrides(run={"launch_trajectories": 1, "realisations": 3})
+    chunks = plan_chunks(cfg)
+    assert [len(g) for g in launch_groups(cfg, chunks, threads=2)] == [1] * len(chunks)
+    cfg = load_preset("tiny").with_overrides(output={"chunk_size": 1}, run={"realisations": 4})
+    chunks = plan_chunks(cfg)  # 8 chunks of one run, up to 96 runs per launch: one launch
+    assert [len(g) for g in launch_groups(cfg, chunks, threads=2)] == [8]
+    three = launch_groups(cfg.with_overrides(run={"launch_trajectories": 2}), chunks, threads=2)
+    assert [len(g) for g in three] == [2, 2, 1, 1, 1, 1]
+    assert [c for g in three for c in g] == chunks
+
+
+def test_a_sweep_starts_without_the_dataset_stack():
+    """`hom sweep` and `python -m hom.sweep` import no xarray before stepping: the writer's
+    imports run on a spare thread beside the kernels (hom.store.load_writer)."""
+    code = ("import sys, hom.sweep, hom.cli; "
+            "print(sorted(m for m in ('xarray', 'netCDF4', 'pandas', 'dask', 'matplotlib') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]"
+
+
 def test_hom_command_subcommands(tiny_run, capsys):
     from hom import cli
 

@@ -6,8 +6,9 @@
 #
 # Each CONFIG_DIR holds that version's configs: c_on.toml, c_off.toml (point C, 19 tau x 40
 # realisations, t = 250, early stop on and off), paper_on.toml, paper_off.toml. Point C runs
-# ROUNDS times, the paper preset once, the versions alternating; wall times go to OUT_DIR/times.tsv
-# (version, sweep, seconds, exit status) and the datasets to OUT_DIR/out/.
+# ROUNDS times, the paper preset PAPER_ROUNDS times (environment; default 1), the versions
+# alternating; wall times go to OUT_DIR/times.tsv (version, sweep, seconds, exit status) and the
+# datasets to OUT_DIR/out/. SWEEPS (environment) picks the paper sweeps (default "paper_on paper_off").
 set -u
 out=$1; rounds=$2; shift 2
 mkdir -p "$out/out" "$out/logs"
@@ -30,8 +31,10 @@ for ((r = 1; r <= rounds; r++)); do
     run "${pairs[k]}" "${pairs[k+1]}/c_off.toml" "c_off_r$r"
   done
 done
-for sweep in paper_on paper_off; do
-  for ((k = 0; k < ${#pairs[@]}; k += 2)); do
-    run "${pairs[k]}" "${pairs[k+1]}/$sweep.toml" "$sweep"
+for ((r = 1; r <= ${PAPER_ROUNDS:-1}; r++)); do
+  for sweep in ${SWEEPS:-paper_on paper_off}; do
+    for ((k = 0; k < ${#pairs[@]}; k += 2)); do
+      run "${pairs[k]}" "${pairs[k+1]}/$sweep.toml" "${sweep}_r$r"
+    done
   done
 done
