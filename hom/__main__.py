@@ -1,3 +1,3 @@
-from hom.cli import main
+from hom.cli import entry
 
-raise SystemExit(main())
+entry()

@@ -92,5 +92,11 @@ def main(argv=None) -> int:
         return 0
 
 
+def entry() -> None:
+    """The ``hom`` command (pyproject.toml): :func:`main`, then exit without the interpreter's
+    teardown (:func:`hom.sweep.exit_without_teardown`)."""
+    sweep.exit_without_teardown(main())
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    entry()

@@ -119,5 +119,23 @@ def main(argv=None) -> int:
     return run(args, prog="python -m hom.sweep", argv=argv)
 
 
+def exit_without_teardown(status: int) -> None:
+    """End a command-line process with ``status`` once its work is done: run the atexit
+    handlers, flush, and leave without the interpreter's teardown of its modules (0.3-0.4 s
+    here, mostly Warp's JIT, netCDF4 and distributed freeing themselves), which comes after every
+    file is written and closed. For the command-line entry points only, never inside a caller's
+    process."""
+    import atexit
+    import os
+
+    atexit._run_exitfuncs()
+    try:
+        sys.stdout.flush()
+        sys.stderr.flush()
+    except (BrokenPipeError, ValueError):  # a reader that went away, or a stream already closed
+        pass
+    os._exit(status)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    exit_without_teardown(main())

@@ -506,6 +506,16 @@ def test_a_sweep_starts_without_the_dataset_stack():
     assert out.strip() == "[]"
 
 
+def test_the_command_line_exits_with_its_status_and_all_its_output(tiny_run):
+    """`python -m hom` leaves without the interpreter's teardown: the exit status and every line
+    written to stdout and stderr still arrive."""
+    ok = subprocess.run([sys.executable, "-m", "hom", "summary", str(tiny_run)], capture_output=True, text=True)
+    assert ok.returncode == 0 and "tau/lambda_F" in ok.stdout and ok.stdout.endswith("\n")
+    bad = subprocess.run([sys.executable, "-m", "hom", "summary", str(tiny_run) + ".missing"], capture_output=True,
+                         text=True)
+    assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and "no such file" in bad.stderr
+
+
 def test_hom_command_subcommands(tiny_run, capsys):
     from hom import cli
 
