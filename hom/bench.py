@@ -124,33 +124,44 @@ def time_reference(p, pos, vel, numerics: Numerics, *, steps: int, repeats: int)
     return statistics.median(walls)
 
 
+def time_probes(p, pos, vel, numerics: Numerics, kernels: dict, *, repeats: int, calls: int = 8):
+    """ns per history term (one core) of probe kernels (pos, hist, step, q, repeats, out), like
+    those of hom.kernels.probe, at the bench's launch after 10 time units, launched interleaved
+    so a slow spell of the machine hits every kernel: ({name: median_ns, min_ns over ``repeats``
+    launches, each summing every droplet's history as at ``calls`` successive steps}, {name:
+    the sums of the last launch [trajectory, droplet, 2]})."""
+    import warp as wp
+
+    init_warp("cpu")
+    ens = Ensemble(p, pos, vel, numerics=numerics, device="cpu")
+    ens.advance(int(round(10.0 / numerics.dt)))
+    ens.stamp_now()
+    outs = {name: wp.zeros((ens.n_traj, ens.n_drop), dtype=wp.vec2d, device="cpu") for name in kernels}
+    count = ens.plan.residue_terms()[0]  # real terms per source at each residue (no padding)
+    steps = ens.step - np.arange(calls)
+    terms = ens.n_traj * ens.n_drop ** 2 * int(count[steps % ens.plan.period].sum())
+    walls: dict[str, list[float]] = {name: [] for name in kernels}
+    for _ in range(repeats + 1):  # the first round compiles and warms up; dropped
+        for name, kernel in kernels.items():
+            t = time.perf_counter()
+            wp.launch(kernel, dim=(ens.n_traj, ens.n_drop),
+                      inputs=[ens.pos, ens.hist, ens.step, ens.quadrature, calls, outs[name]], device="cpu")
+            wp.synchronize_device("cpu")
+            walls[name].append(time.perf_counter() - t)
+    rows = {name: dict(median_ns=1e9 * statistics.median(w[1:]) / terms, min_ns=1e9 * min(w[1:]) / terms)
+            for name, w in walls.items()}
+    return rows, {name: out.numpy() for name, out in outs.items()}
+
+
 def time_breakdown(p, pos, vel, numerics: Numerics, *, repeats: int, calls: int = 8) -> dict[str, dict]:
-    """ns per history term (one core) of each variant of hom.kernels.probe, at the bench's
-    launch after 10 time units: the median and the minimum over ``repeats`` launches, each
-    summing every droplet's history as at ``calls`` successive steps."""
+    """ns per history term (one core) of each variant of hom.kernels.probe (:func:`time_probes`)."""
     import warp as wp
 
     from hom.kernels import probe
 
     init_warp("cpu")
     wp.load_module(probe, device="cpu")
-    ens = Ensemble(p, pos, vel, numerics=numerics, device="cpu")
-    ens.advance(int(round(10.0 / numerics.dt)))
-    ens.stamp_now()
-    out = wp.zeros((ens.n_traj, ens.n_drop), dtype=wp.vec2d, device="cpu")
-    count = ens.plan.residue_terms()[0]  # real terms per source at each residue (no padding)
-    steps = ens.step - np.arange(calls)
-    terms = ens.n_traj * ens.n_drop ** 2 * int(count[steps % ens.plan.period].sum())
-    walls: dict[str, list[float]] = {name: [] for name in probe.VARIANTS}
-    for _ in range(repeats + 1):  # interleaved, so a slow spell of the machine hits every variant
-        for name, kernel in probe.VARIANTS.items():
-            t = time.perf_counter()
-            wp.launch(kernel, dim=(ens.n_traj, ens.n_drop),
-                      inputs=[ens.pos, ens.hist, ens.step, ens.quadrature, calls, out], device="cpu")
-            wp.synchronize_device("cpu")
-            walls[name].append(time.perf_counter() - t)
-    return {name: dict(median_ns=1e9 * statistics.median(w[1:]) / terms, min_ns=1e9 * min(w[1:]) / terms)
-            for name, w in walls.items()}
+    return time_probes(p, pos, vel, numerics, probe.VARIANTS, repeats=repeats, calls=calls)[0]
 
 
 #: What each step of the breakdown removes (hom.kernels.probe, in order).
@@ -207,7 +218,7 @@ def main(argv=None) -> int:
 
 def run(args: argparse.Namespace) -> int:
     """Run the bench with parsed arguments; returns the exit status."""
-    threads = args.threads or (default_threads() if args.device == "cpu" else 1)
+    threads = args.threads or default_threads(args.device)
     for name in ("trajectories", "steps", "brute_steps", "reference_steps", "repeats"):
         if getattr(args, name) < 1:
             print(f"hom bench: --{name.replace('_', '-')} = {getattr(args, name)} is out of range; allowed: at least 1",

@@ -45,9 +45,10 @@ def _native_stderr_filtered(drop: str):
             sys.stderr.flush()
 
 
-def default_threads() -> int:
-    """CPU threads a run uses by default: every core."""
-    return max(1, os.cpu_count() or 1)
+def default_threads(device: str = "cpu") -> int:
+    """Host threads a run on ``device`` uses by default: every core on the CPU, one on a GPU
+    (a single thread launches there)."""
+    return max(1, os.cpu_count() or 1) if device == "cpu" else 1
 
 
 def device_summary(device: str, threads: int | None = None) -> str:

@@ -294,7 +294,7 @@ def run_batch(
     if marks is None:
         _, marks = record_schedule(t_end, numerics.dt, t_end)
     if threads is None:
-        threads = default_threads() if device == "cpu" else 1
+        threads = default_threads(device)
     if threads < 1:
         raise ParameterError(f"threads = {threads} is out of range; allowed >= 1")
     threads = min(threads, n_traj)

@@ -158,9 +158,8 @@ def _run_locked(cfg, out, *, workers, scheduler, resume, progress, threads, comm
         if scheduler or workers:
             _run_dask(config_json, todo, save, workers=workers, scheduler=scheduler, device=device)
         else:
-            threads = threads or (default_threads() if device == "cpu" else 1)
-            _run_embedded(config_json, launch_groups(cfg, todo, threads=threads), save, threads=threads,
-                          device=device)
+            threads = threads or default_threads(device)
+            _run_embedded(config_json, launch_groups(cfg, todo, threads=threads), save, threads=threads)
     finally:
         bar.close()
     writer.join()
@@ -176,12 +175,12 @@ def _load_writer_quietly() -> None:
         pass
 
 
-def _run_embedded(config_json, groups, save, *, threads, device):
-    """Launches on this machine. With at least as many launches as threads, each thread steps
-    whole launches of its own (no thread waits for a slower shard of a shared one); otherwise
-    each launch is split over the threads. Either way every chunk's numbers are the same."""
+def _run_embedded(config_json, groups, save, *, threads: int):
+    """Launches on this machine, on ``threads`` threads. With at least as many launches as
+    threads, each thread steps whole launches of its own (no thread waits for a slower shard of a
+    shared one); otherwise each launch is split over the threads. Either way every chunk's
+    numbers are the same."""
     # the kernels were compiled in the main thread already (_run_locked), before any worker thread
-    threads = threads or (default_threads() if device == "cpu" else 1)
     if threads == 1 or len(groups) < threads:
         for group in groups:
             for c, r in zip(group, run_chunks(config_json, group, threads)):

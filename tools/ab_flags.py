@@ -2,7 +2,8 @@
 
 Loads a second copy of hom.kernels.probe under another module name, compiles it with flags B
 (the first copy keeps the kernels' own flags, A), and times the full history sum of both,
-interleaved, in one process on one core, at the bench's launch after 10 time units. Across
+interleaved, in one process on one core, at the bench's launch after 10 time units
+(hom.bench.time_probes). Across
 processes this machine varies by up to 2x; within one process the two copies see the same spells.
 
     python tools/ab_flags.py                       # A: kernels' flags, B: Warp's defaults
@@ -11,15 +12,13 @@ processes this machine varies by up to 2x; within one process the two copies see
 
 import argparse
 import importlib.util
-import statistics
-import time
 
 import numpy as np
 import warp as wp
 
-from hom.bench import _launch
+from hom.bench import _launch, time_probes
 from hom.device import init_warp
-from hom.engine import Ensemble, Numerics
+from hom.engine import Numerics
 from hom.kernels import probe, walker
 
 
@@ -46,28 +45,11 @@ def main(argv=None):
     copy_b = second_copy(flags_b)
     kernels = {"A": probe.VARIANTS["full"], "B": copy_b.VARIANTS["full"]}
     p, pos, vel = _launch(64)
-    numerics = Numerics(dt=0.0625)
-    ens = Ensemble(p, pos, vel, numerics=numerics, device="cpu")
-    ens.advance(int(round(10.0 / numerics.dt)))
-    ens.stamp_now()
-    count = ens.plan.residue_terms()[0]
-    steps = ens.step - np.arange(args.calls)
-    terms = ens.n_traj * ens.n_drop ** 2 * int(count[steps % ens.plan.period].sum())
-    outs = {k: wp.zeros((ens.n_traj, ens.n_drop), dtype=wp.vec2d, device="cpu") for k in kernels}
-    walls = {k: [] for k in kernels}
-    for _ in range(args.repeats + 1):  # the first round compiles and warms up; dropped
-        for k, kernel in kernels.items():
-            t = time.perf_counter()
-            wp.launch(kernel, dim=(ens.n_traj, ens.n_drop),
-                      inputs=[ens.pos, ens.hist, ens.step, ens.quadrature, args.calls, outs[k]], device="cpu")
-            wp.synchronize_device("cpu")
-            walls[k].append(time.perf_counter() - t)
-    same = np.array_equal(outs["A"].numpy(), outs["B"].numpy())
+    rows, outs = time_probes(p, pos, vel, Numerics(dt=0.0625), kernels, repeats=args.repeats, calls=args.calls)
+    same = np.array_equal(outs["A"], outs["B"])
     for k, flags in (("A", flags_a), ("B", flags_b)):
-        w = walls[k][1:]
-        print(f"{k}: median {1e9 * statistics.median(w) / terms:.2f} ns/term, min {1e9 * min(w) / terms:.2f}"
-              f"  ({flags})")
-    ratio = statistics.median(walls["B"][1:]) / statistics.median(walls["A"][1:])
+        print(f"{k}: median {rows[k]['median_ns']:.2f} ns/term, min {rows[k]['min_ns']:.2f}  ({flags})")
+    ratio = rows["B"]["median_ns"] / rows["A"]["median_ns"]
     print(f"B / A = {ratio:.3f}; the sums are {'bit for bit the same' if same else 'different'}")
 
 
