@@ -106,16 +106,17 @@ def bessel_table(spacing: float = BESSEL_TABLE_SPACING, x_max: float = BESSEL_TA
 
 @functools.lru_cache(maxsize=4)
 def bessel_cubics(spacing: float = BESSEL_TABLE_SPACING, x_max: float = BESSEL_TABLE_RANGE) -> np.ndarray:
-    """[n, 8]: row k holds the cubic Hermite interpolants of J0 (columns 0-3) and J1(x)/x
-    (columns 4-7) on [x_k, x_k + spacing], x_k = k * spacing, as coefficients of t^0 .. t^3,
-    x = x_k + t * spacing (values and slopes from :func:`bessel_table` at both ends)."""
+    """[n, 8]: row k holds the cubic Hermite interpolants of J0 (even columns) and J1(x)/x (odd
+    columns) on [x_k, x_k + spacing], x_k = k * spacing, as coefficients of t^0 .. t^3, x = x_k +
+    t * spacing (values and slopes from :func:`bessel_table` at both ends): columns 2m and 2m + 1
+    are the two functions' coefficients of t^m, side by side, as hom.kernels.lanes.horner_pair
+    reads them."""
     node = bessel_table(spacing, x_max)
     out = np.empty((len(node) - 1, 8))
     for col, (f, df) in enumerate(((0, 1), (2, 3))):
         f0, f1 = node[:-1, f], node[1:, f]
         d0, d1 = spacing * node[:-1, df], spacing * node[1:, df]
-        out[:, 4 * col:4 * col + 4] = np.stack(
-            [f0, d0, 3.0 * (f1 - f0) - 2.0 * d0 - d1, 2.0 * (f0 - f1) + d0 + d1], axis=1)
+        out[:, col::2] = np.stack([f0, d0, 3.0 * (f1 - f0) - 2.0 * d0 - d1, 2.0 * (f0 - f1) + d0 + d1], axis=1)
     return out
 
 

@@ -9,7 +9,8 @@ from hom.kernels.bessel import bessel_j0_j1x
 
 #: Lags per call of a history term: the lanes of a vec4d.
 LANES = 4
-#: One row of the Bessel table: cubic coefficients of J0 and of J1(x)/x on one interval.
+#: One row of the Bessel table: cubic coefficients of J0 and of J1(x)/x on one interval, the two
+#: functions' coefficients of each power side by side (J0's t^0, J1/x's t^0, J0's t^1, ...).
 vec8d = wp.types.vector(length=8, dtype=wp.float64)
 #: Four lags of a two-component quantity: rows x and y (or J0 and J1/x), lanes the lags.
 mat24d = wp.types.matrix(shape=(2, 4), dtype=wp.float64)
@@ -52,12 +53,13 @@ def floor4(u: wp.vec4d) -> wp.vec4d:
 
 
 @wp.func
-def horner4(t: wp.vec4d, c0: vec8d, c1: vec8d, c2: vec8d, c3: vec8d, o: int) -> wp.vec4d:
-    """Lane by lane, the cubic with coefficients c_lane[o .. o + 3] (t^0 first) at t."""
-    r = wp.vec4d(c0[o + 3], c1[o + 3], c2[o + 3], c3[o + 3])
-    r = wp.vec4d(c0[o + 2], c1[o + 2], c2[o + 2], c3[o + 2]) + wp.cw_mul(t, r)
-    r = wp.vec4d(c0[o + 1], c1[o + 1], c2[o + 1], c3[o + 1]) + wp.cw_mul(t, r)
-    return wp.vec4d(c0[o], c1[o], c2[o], c3[o]) + wp.cw_mul(t, r)
+def horner_pair(t: wp.float64, c: vec8d) -> wp.vec2d:
+    """(J0, J1/x) from one row of the Bessel table at fraction t: both cubics at once, the pairs
+    of coefficients of each power read side by side (one 16-byte load each, no shuffles)."""
+    r = wp.vec2d(c[6], c[7])
+    r = wp.vec2d(c[4], c[5]) + t * r
+    r = wp.vec2d(c[2], c[3]) + t * r
+    return wp.vec2d(c[0], c[1]) + t * r
 
 
 @wp.func
@@ -100,19 +102,17 @@ def exp_neg4(x: wp.vec4d, table: wp.array(dtype=wp.float64)) -> wp.vec4d:
 def bessel_pair4(x: wp.vec4d, table: wp.array(dtype=vec8d), inv_delta: wp.float64, x_table: wp.float64) -> mat24d:
     """Lane by lane (J0(x), J1(x)/x), rows 0 and 1, x >= 0: from the cubic of the interval
     holding x when all four lanes lie below x_table (table[k]: the cubics on x = (k + t) /
-    inv_delta, t in [0, 1), J0's coefficients then J1/x's, t^0 first), else exact
-    (hom.kernels.bessel)."""
+    inv_delta, t in [0, 1), t^0 first, J0's and J1/x's coefficient of each power side by side),
+    else exact (hom.kernels.bessel)."""
     if greater(greater(x[0], x[1]), greater(x[2], x[3])) < x_table:
         u = x * inv_delta
         k = floor4(u)
         t = u - k
-        c0 = table[int(k[0])]
-        c1 = table[int(k[1])]
-        c2 = table[int(k[2])]
-        c3 = table[int(k[3])]
-        j0 = horner4(t, c0, c1, c2, c3, 0)
-        j1x = horner4(t, c0, c1, c2, c3, 4)
-        return mat24d(j0[0], j0[1], j0[2], j0[3], j1x[0], j1x[1], j1x[2], j1x[3])
+        b0 = horner_pair(t[0], table[int(k[0])])
+        b1 = horner_pair(t[1], table[int(k[1])])
+        b2 = horner_pair(t[2], table[int(k[2])])
+        b3 = horner_pair(t[3], table[int(k[3])])
+        return mat24d(b0[0], b1[0], b2[0], b3[0], b0[1], b1[1], b2[1], b3[1])
     b0 = bessel_j0_j1x(x[0])
     b1 = bessel_j0_j1x(x[1])
     b2 = bessel_j0_j1x(x[2])

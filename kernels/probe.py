@@ -1,60 +1,51 @@
 """Warp device code for the per-term cost breakdown of the history sum (``hom bench --breakdown``).
 
-Each variant strips one more piece of :func:`hom.kernels.walker.wave_push`, in this order:
-the damping exponential, the Bessel pair, the square root, the term itself (leaving the ring
-read), the ring read (leaving the loop over the lag blocks and their weights). The differences
-between consecutive variants are what each piece costs inside the real summation loop.
-Kernels only.
+Each variant strips one more piece of the wave push (:func:`hom.kernels.walker.push_factor`
+summed by :func:`hom.kernels.walker.history_sum`), in this order: the damping exponential, the
+Bessel pair, the square root, the term itself (leaving the ring read and the weighted sum of
+the separations), the ring read (leaving the loop over the lag blocks and their weights). The
+differences between consecutive variants are what each piece costs inside the real summation
+loop. Kernels only.
 """
 
 import warp as wp
 
 from hom.kernels import lanes, walker
-from hom.kernels.lanes import mat24d
 from hom.kernels.walker import HistoryQuadrature
 
 wp.set_module_options(walker.MODULE_OPTIONS)
 
 
 @wp.func
-def _rows(fx: wp.vec4d, fy: wp.vec4d) -> mat24d:
-    return mat24d(fx[0], fx[1], fx[2], fx[3], fy[0], fy[1], fy[2], fy[3])
+def push_no_exp(rho: wp.vec4d, rho2: wp.vec4d, a: wp.vec4d, q: HistoryQuadrature) -> wp.vec4d:
+    """push_factor without its damping exponential."""
+    b = lanes.bessel_pair4(rho, q.bessel, q.inv_delta, q.x_table)
+    return b[1] + wp.cw_mul(a + a, b[0])
 
 
 @wp.func
-def push_no_exp(dx: wp.vec4d, dy: wp.vec4d, a: wp.vec4d, q: HistoryQuadrature) -> mat24d:
-    """wave_push without its damping exponential."""
-    rho2 = wp.cw_mul(dx, dx) + wp.cw_mul(dy, dy)
-    b = lanes.bessel_pair4(lanes.sqrt4(rho2), q.bessel, q.inv_delta, q.x_table)
-    f = b[1] + wp.cw_mul(a + a, b[0])
-    return _rows(wp.cw_mul(f, dx), wp.cw_mul(f, dy))
-
-
-@wp.func
-def push_no_bessel(dx: wp.vec4d, dy: wp.vec4d, a: wp.vec4d, q: HistoryQuadrature) -> mat24d:
+def push_no_bessel(rho: wp.vec4d, rho2: wp.vec4d, a: wp.vec4d, q: HistoryQuadrature) -> wp.vec4d:
     """... and without the Bessel pair (the square root kept)."""
-    rho2 = wp.cw_mul(dx, dx) + wp.cw_mul(dy, dy)
-    f = lanes.sqrt4(rho2) + a + a
-    return _rows(wp.cw_mul(f, dx), wp.cw_mul(f, dy))
+    return rho + a + a
 
 
 @wp.func
-def push_no_sqrt(dx: wp.vec4d, dy: wp.vec4d, a: wp.vec4d, q: HistoryQuadrature) -> mat24d:
-    """... and without the square root."""
-    f = wp.cw_mul(dx, dx) + wp.cw_mul(dy, dy) + a + a
-    return _rows(wp.cw_mul(f, dx), wp.cw_mul(f, dy))
+def unrooted(rho2: wp.vec4d) -> wp.vec4d:
+    """rho^2 itself in place of rho: the sum without its square roots."""
+    return rho2
 
 
 @wp.func
-def push_read_only(dx: wp.vec4d, dy: wp.vec4d, a: wp.vec4d, q: HistoryQuadrature) -> mat24d:
-    """... and without the term: the separations themselves (the ring is still read)."""
-    return _rows(dx, dy)
+def push_unit(rho: wp.vec4d, rho2: wp.vec4d, a: wp.vec4d, q: HistoryQuadrature) -> wp.vec4d:
+    """1: the weighted sum of the separations themselves (the ring is still read)."""
+    return wp.vec4d(wp.float64(1.0))
 
 
 @wp.func
-def push_loop_only(dx: wp.vec4d, dy: wp.vec4d, a: wp.vec4d, q: HistoryQuadrature) -> mat24d:
-    """... and without using the ring: the damping lanes (loop, weights and lag blocks remain)."""
-    return _rows(a, a)
+def push_damping(rho: wp.vec4d, rho2: wp.vec4d, a: wp.vec4d, q: HistoryQuadrature) -> wp.vec4d:
+    """The damping lanes, summed without separations: the ring is not read (loop, weights and
+    lag blocks remain)."""
+    return a
 
 
 def _probe(summed):
@@ -78,7 +69,7 @@ VARIANTS = {
     "full": _probe(walker.history_force),
     "no_exp": _probe(walker.history_sum(push_no_exp)),
     "no_bessel": _probe(walker.history_sum(push_no_bessel)),
-    "no_sqrt": _probe(walker.history_sum(push_no_sqrt)),
-    "read_only": _probe(walker.history_sum(push_read_only)),
-    "loop_only": _probe(walker.history_sum(push_loop_only)),
+    "no_sqrt": _probe(walker.history_sum(push_no_bessel, root=unrooted)),
+    "read_only": _probe(walker.history_sum(push_unit, root=unrooted)),
+    "loop_only": _probe(walker.history_sum(push_damping, gradient=False, root=unrooted)),
 }

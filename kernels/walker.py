@@ -54,9 +54,9 @@ class HistoryQuadrature:
     weight (Gregory weight x spacing x exp(-z) [T_F M_e]; 0 in the padding after the last
     lag), damp = alpha_hat / (z + 1/M_e) and lag [steps]; lag 0 comes first. Everything
     shared by all trajectories at a lag is computed once, on the host.
-    exp_table[n] = exp(-n / EXP_PER_UNIT) (exp_neg4). bessel[k][0:4], bessel[k][4:8]: cubic
-    coefficients in t of J0 and J1/x on x = (k + t) / inv_delta, t in [0, 1) (one 64-byte row
-    per interval), used where all four lanes are below x_table (x_table = 0: the exact Bessel
+    exp_table[n] = exp(-n / EXP_PER_UNIT) (exp_neg4). bessel[k][2m], bessel[k][2m + 1]: the
+    coefficients of t^m of the cubics of J0 and J1/x on x = (k + t) / inv_delta, t in [0, 1)
+    (one 64-byte row per interval; hom.numerics.bessel_cubics), used where all four lanes are below x_table (x_table = 0: the exact Bessel
     functions everywhere);
     coupling[i, j]: the weight of droplet j's wave in the force on droplet i relative to i's own,
     phase_i phase_j beta_ij / beta_ii (bounce signs, docs/model.md section 5.5; unequal droplets,
@@ -80,29 +80,22 @@ class HistoryQuadrature:
 
 
 @wp.func
-def wave_push(dx: wp.vec4d, dy: wp.vec4d, a: wp.vec4d, q: HistoryQuadrature) -> mat24d:
-    """-grad_r of J0(|r - p|) exp(-a |r - p|^2) at r - p = (dx, dy), four lags at once (lanes;
-    a = alpha_hat / (z + eps)); rows: x and y components.
+def push_factor(rho: wp.vec4d, rho2: wp.vec4d, a: wp.vec4d, q: HistoryQuadrature) -> wp.vec4d:
+    """Four lags at once (lanes), at separations d = r - p of length rho (rho2 = rho^2; a =
+    alpha_hat / (z + eps)): the factor f with -grad_r of J0(|r - p|) exp(-a |r - p|^2) = f d,
 
-    = d * (J1(rho)/rho + 2 a J0(rho)) * exp(-a rho^2): regular at rho = 0, where it vanishes
-    (so a droplet's own term at lag 0 is exactly 0). With alpha_hat = 0, a = 0 and this is
-    d * J1(rho)/rho exactly (exp_neg4(0) = 1).
+    f = (J1(rho)/rho + 2 a J0(rho)) * exp(-a rho^2): regular at rho = 0, where d = 0 (so a
+    droplet's own term at lag 0 is exactly 0). With alpha_hat = 0, a = 0 and f = J1(rho)/rho
+    exactly (exp_neg4(0) = 1).
     """
-    rho2 = wp.cw_mul(dx, dx) + wp.cw_mul(dy, dy)
-    b = bessel_pair4(sqrt4(rho2), q.bessel, q.inv_delta, q.x_table)
-    f = wp.cw_mul(b[1] + wp.cw_mul(a + a, b[0]), exp_neg4(wp.cw_mul(a, rho2), q.exp_table))
-    fx = wp.cw_mul(f, dx)
-    fy = wp.cw_mul(f, dy)
-    return mat24d(fx[0], fx[1], fx[2], fx[3], fy[0], fy[1], fy[2], fy[3])
+    b = bessel_pair4(rho, q.bessel, q.inv_delta, q.x_table)
+    return wp.cw_mul(b[1] + wp.cw_mul(a + a, b[0]), exp_neg4(wp.cw_mul(a, rho2), q.exp_table))
 
 
 @wp.func
-def wave_height(dx: wp.vec4d, dy: wp.vec4d, a: wp.vec4d, q: HistoryQuadrature) -> mat24d:
-    """The wave J0(|r - p|) exp(-a |r - p|^2) at r - p = (dx, dy), four lags at once, in row 0."""
-    rho2 = wp.cw_mul(dx, dx) + wp.cw_mul(dy, dy)
-    g = wp.cw_mul(bessel_pair4(sqrt4(rho2), q.bessel, q.inv_delta, q.x_table)[0], exp_neg4(wp.cw_mul(a, rho2), q.exp_table))
-    zero = wp.float64(0.0)
-    return mat24d(g[0], g[1], g[2], g[3], zero, zero, zero, zero)
+def height_factor(rho: wp.vec4d, rho2: wp.vec4d, a: wp.vec4d, q: HistoryQuadrature) -> wp.vec4d:
+    """The wave J0(rho) exp(-a rho^2) itself, four lags at once."""
+    return wp.cw_mul(bessel_pair4(rho, q.bessel, q.inv_delta, q.x_table)[0], exp_neg4(wp.cw_mul(a, rho2), q.exp_table))
 
 
 @wp.func
@@ -114,6 +107,12 @@ def separations4(r: wp.vec2d, hist: wp.array3d(dtype=wp.vec2d), b: int, j: int, 
     p3 = hist[b, j, slots[3]]
     return mat24d(r[0] - p0[0], r[0] - p1[0], r[0] - p2[0], r[0] - p3[0],
                   r[1] - p0[1], r[1] - p1[1], r[1] - p2[1], r[1] - p3[1])
+
+
+@wp.func
+def squares4(d: mat24d) -> wp.vec4d:
+    """|d|^2 lane by lane (rows x and y)."""
+    return wp.cw_mul(d[0], d[0]) + wp.cw_mul(d[1], d[1])
 
 
 @wp.func
@@ -130,10 +129,11 @@ def source_sign(q: HistoryQuadrature, i: int, j: int) -> wp.float64:
     return q.source_weight[j]
 
 
-def history_sum(term):
-    """A @wp.func summing ``term(dx, dy, a, q)`` (wave_push or wave_height, four lags per call)
-    over every droplet's past: one compiled function per term, so no runtime switch sits in
-    the inner loop."""
+def history_sum(factor, *, gradient: bool = True, root=sqrt4):
+    """A @wp.func summing, over every droplet's past, ``factor(rho, rho2, a, q)`` (push_factor or
+    height_factor, four lags per call) times the separation d = r - p (``gradient``: the wave
+    push) or alone (the height), rho = root(rho2) = |d|: one compiled function per term, so no
+    runtime switch sits in the inner loop (``root`` is there for hom.kernels.probe)."""
 
     @wp.func
     def summed(b: int, i: int, r: wp.vec2d, hist: wp.array3d(dtype=wp.vec2d), step: int,
@@ -146,8 +146,7 @@ def history_sum(term):
         (``step`` >= cap). The nodes and weights are those of residue step % q.period, four
         lags per block (see HistoryQuadrature); each lane keeps its own partial sum. Each source
         droplet's sum enters with the weight q.coupling[i, j] (q.source_weight[j] for a point
-        that is no droplet). Returns the summed term (for wave_push: the force / beta; for
-        wave_height: h in x).
+        that is no droplet). Returns the summed term (gradient: the force / beta; else: h in x).
         """
         cap = hist.shape[2]
         n_drop = hist.shape[1]
@@ -166,20 +165,44 @@ def history_sum(term):
             sy0 = zero4
             sx1 = zero4
             sy1 = zero4
+            # now - lag runs from now down to now - cap + 1: a negative index counts from the end
+            # of the ring (Warp's array indexing), which is the slot of step - lag
+            slots = wp.vec4i(now) - q.lag[first]
+            d0 = separations4(r, hist, b, j0, slots)
+            d1 = separations4(r, hist, b, j1, slots)
+            s0 = squares4(d0)
+            s1 = squares4(d1)
+            rho0 = root(s0)
+            rho1 = root(s1)
             for g in range(first, last):
-                # now - lag runs from now down to now - cap + 1: a negative index counts from
-                # the end of the ring (Warp's array indexing), which is the slot of step - lag
-                slots = wp.vec4i(now) - q.lag[g]
+                # the next block's separations and square roots, a block ahead of their use: the
+                # square root's latency then overlaps this block's work instead of stalling it
+                # (the last block is read twice, the second time for nothing)
+                slots = wp.vec4i(now) - q.lag[wp.min(g + 1, last - 1)]
+                n0 = separations4(r, hist, b, j0, slots)
+                n1 = separations4(r, hist, b, j1, slots)
+                ns0 = squares4(n0)
+                ns1 = squares4(n1)
+                nr0 = root(ns0)
+                nr1 = root(ns1)
                 a = q.damp[g]
                 w = q.weight[g]
-                d = separations4(r, hist, b, j0, slots)
-                t = term(d[0], d[1], a, q)
-                sx0 += wp.cw_mul(w, t[0])
-                sy0 += wp.cw_mul(w, t[1])
-                d = separations4(r, hist, b, j1, slots)
-                t = term(d[0], d[1], a, q)
-                sx1 += wp.cw_mul(w, t[0])
-                sy1 += wp.cw_mul(w, t[1])
+                f0 = factor(rho0, s0, a, q)
+                f1 = factor(rho1, s1, a, q)
+                if wp.static(gradient):
+                    sx0 += wp.cw_mul(w, wp.cw_mul(f0, d0[0]))
+                    sy0 += wp.cw_mul(w, wp.cw_mul(f0, d0[1]))
+                    sx1 += wp.cw_mul(w, wp.cw_mul(f1, d1[0]))
+                    sy1 += wp.cw_mul(w, wp.cw_mul(f1, d1[1]))
+                else:
+                    sx0 += wp.cw_mul(w, f0)
+                    sx1 += wp.cw_mul(w, f1)
+                d0 = n0
+                d1 = n1
+                s0 = ns0
+                s1 = ns1
+                rho0 = nr0
+                rho1 = nr1
             total += source_sign(q, i, j0) * lane_sum(sx0, sy0)
             if j1 != j0:
                 total += source_sign(q, i, j1) * lane_sum(sx1, sy1)
@@ -189,8 +212,8 @@ def history_sum(term):
 
 
 #: Sum of the wave push (force / beta) on a droplet, and the wave height at a point.
-history_force = history_sum(wave_push)
-history_height = history_sum(wave_height)
+history_force = history_sum(push_factor)
+history_height = history_sum(height_factor, gradient=False)
 
 
 @wp.kernel
