@@ -34,7 +34,7 @@ DESCRIPTION = ("Time the engine (brute-force and tiered history sums) and the pl
 #: The bench's droplet stays at the paper's printed d_hat of point C, so timings compare across versions.
 BENCH_D_HAT = 0.13
 
-#: Floating-point operations of one history term (one lane of kernels/walker.py wave_push and
+#: Floating-point operations of one history term (one lane of kernels/walker.py push_factor and
 #: its share of history_sum), a fused multiply-add counted as 2, a square root as 1, floors,
 #: selects and conversions as 0 (README "Performance" derives them line by line): separation 2,
 #: rho^2 3, square root 1, Bessel pair 15 (range test 1, index 1, fraction 1, two cubics 12),
