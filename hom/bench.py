@@ -124,18 +124,21 @@ def time_reference(p, pos, vel, numerics: Numerics, *, steps: int, repeats: int)
     return statistics.median(walls)
 
 
-def time_probes(p, pos, vel, numerics: Numerics, kernels: dict, *, repeats: int, calls: int = 8):
+def time_probes(p, pos, vel, numerics: Numerics, kernels: dict, *, repeats: int, calls: int = 8, structs=None):
     """ns per history term (one core) of probe kernels (pos, hist, step, q, repeats, out), like
     those of hom.kernels.probe, at the bench's launch after 10 time units, launched interleaved
     so a slow spell of the machine hits every kernel: ({name: median_ns, min_ns over ``repeats``
     launches, each summing every droplet's history as at ``calls`` successive steps}, {name:
-    the sums of the last launch [trajectory, droplet, 2]})."""
+    the sums of the last launch [trajectory, droplet, 2]}). ``structs`` ({name: function of the
+    ensemble's quadrature struct}) gives a kernel its own struct (another copy of the kernels)."""
     import warp as wp
 
     init_warp("cpu")
     ens = Ensemble(p, pos, vel, numerics=numerics, device="cpu")
     ens.advance(int(round(10.0 / numerics.dt)))
     ens.stamp_now()
+    structs = structs or {}
+    quads = {name: structs[name](ens.quadrature) if name in structs else ens.quadrature for name in kernels}
     outs = {name: wp.zeros((ens.n_traj, ens.n_drop), dtype=wp.vec2d, device="cpu") for name in kernels}
     count = ens.plan.residue_terms()[0]  # real terms per source at each residue (no padding)
     steps = ens.step - np.arange(calls)
@@ -145,7 +148,7 @@ def time_probes(p, pos, vel, numerics: Numerics, kernels: dict, *, repeats: int,
         for name, kernel in kernels.items():
             t = time.perf_counter()
             wp.launch(kernel, dim=(ens.n_traj, ens.n_drop),
-                      inputs=[ens.pos, ens.hist, ens.step, ens.quadrature, calls, outs[name]], device="cpu")
+                      inputs=[ens.pos, ens.hist, ens.step, quads[name], calls, outs[name]], device="cpu")
             wp.synchronize_device("cpu")
             walls[name].append(time.perf_counter() - t)
     rows = {name: dict(median_ns=1e9 * statistics.median(w[1:]) / terms, min_ns=1e9 * min(w[1:]) / terms)

@@ -136,6 +136,16 @@ def history_sum(factor, *, gradient: bool = True, root=sqrt4):
     runtime switch sits in the inner loop (``root`` is there for hom.kernels.probe)."""
 
     @wp.func
+    def block(r: wp.vec2d, hist: wp.array3d(dtype=wp.vec2d), b: int, j: int, now: int, lag: wp.vec4i):
+        """One block of droplet j's past at r: the separations d (rows x and y), |d|^2 and
+        root(|d|^2), four lags at once. now - lag runs from now down to now - cap + 1: a
+        negative index counts from the end of the ring (Warp's array indexing), which is the
+        slot of step - lag."""
+        d = separations4(r, hist, b, j, wp.vec4i(now) - lag)
+        rho2 = squares4(d)
+        return d, rho2, root(rho2)
+
+    @wp.func
     def summed(b: int, i: int, r: wp.vec2d, hist: wp.array3d(dtype=wp.vec2d), step: int,
                q: HistoryQuadrature) -> wp.vec2d:
         """Sum over all droplets' pasts of the term at r for droplet i (i = -1: a point that is
@@ -165,26 +175,15 @@ def history_sum(factor, *, gradient: bool = True, root=sqrt4):
             sy0 = zero4
             sx1 = zero4
             sy1 = zero4
-            # now - lag runs from now down to now - cap + 1: a negative index counts from the end
-            # of the ring (Warp's array indexing), which is the slot of step - lag
-            slots = wp.vec4i(now) - q.lag[first]
-            d0 = separations4(r, hist, b, j0, slots)
-            d1 = separations4(r, hist, b, j1, slots)
-            s0 = squares4(d0)
-            s1 = squares4(d1)
-            rho0 = root(s0)
-            rho1 = root(s1)
+            d0, s0, rho0 = block(r, hist, b, j0, now, q.lag[first])
+            d1, s1, rho1 = block(r, hist, b, j1, now, q.lag[first])
             for g in range(first, last):
                 # the next block's separations and square roots, a block ahead of their use: the
                 # square root's latency then overlaps this block's work instead of stalling it
                 # (the last block is read twice, the second time for nothing)
-                slots = wp.vec4i(now) - q.lag[wp.min(g + 1, last - 1)]
-                n0 = separations4(r, hist, b, j0, slots)
-                n1 = separations4(r, hist, b, j1, slots)
-                ns0 = squares4(n0)
-                ns1 = squares4(n1)
-                nr0 = root(ns0)
-                nr1 = root(ns1)
+                lag_next = q.lag[wp.min(g + 1, last - 1)]
+                n0, ns0, nr0 = block(r, hist, b, j0, now, lag_next)
+                n1, ns1, nr1 = block(r, hist, b, j1, now, lag_next)
                 a = q.damp[g]
                 w = q.weight[g]
                 f0 = factor(rho0, s0, a, q)

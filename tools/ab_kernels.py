@@ -2,8 +2,8 @@
 
 Copies kernels/ as it was at COMMIT (`git show`) into a temporary package, its imports pointed
 at that copy, and times the full history sum of hom.kernels.probe from both, interleaved, in one
-process on one core, at the bench's launch after 10 time units (as hom.bench.time_probes does;
-the two need their own quadrature structs, so the loop is spelled out here). Commits before
+process on one core, at the bench's launch after 10 time units (hom.bench.time_probes; the copy
+gets its own quadrature struct, a copy of this tree's). Commits before
 2f7ddaa store the Bessel table's cubics as J0's four coefficients, then J1/x's; their table is
 that permutation of this one. Prints ns per term for both, the ratio and whether the sums are
 bit for bit the same.
@@ -14,19 +14,17 @@ bit for bit the same.
 
 import argparse
 import importlib
-import statistics
 import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
 import warp as wp
 
-from hom.bench import _launch
+from hom.bench import _launch, time_probes
 from hom.device import init_warp
-from hom.engine import Ensemble, Numerics
+from hom.engine import Numerics
 from hom.kernels import lanes, probe
 from hom.numerics import bessel_cubics
 
@@ -74,32 +72,16 @@ def main(argv=None):
     with tempfile.TemporaryDirectory() as tmp:
         probe_b, walker_b = kernels_at(args.commit, Path(tmp))
         old_layout = "horner_pair" not in (Path(probe_b.__file__).parent / "lanes.py").read_text()
-        numerics = (Numerics(dt=0.0625, tiers="brute", bessel="exact") if args.brute else Numerics(dt=0.0625))
-        p, pos, vel = _launch(64)
-        ens = Ensemble(p, pos, vel, numerics=numerics, device="cpu")
-        ens.advance(int(round(10.0 / numerics.dt)))
-        ens.stamp_now()
-        calls = 2 if args.brute else 8
-        count = ens.plan.residue_terms()[0]
-        steps = ens.step - np.arange(calls)
-        terms = ens.n_traj * ens.n_drop ** 2 * int(count[steps % ens.plan.period].sum())
-        runs = {"this tree": (probe.VARIANTS["full"], ens.quadrature),
-                args.commit: (probe_b.VARIANTS["full"], struct_like(ens.quadrature, walker_b, old_layout, args.brute))}
-        outs = {k: wp.zeros((ens.n_traj, ens.n_drop), dtype=wp.vec2d, device="cpu") for k in runs}
-        walls = {k: [] for k in runs}
-        for _ in range(args.repeats + 1):  # the first round compiles and warms up; dropped
-            for k, (kernel, q) in runs.items():
-                t = time.perf_counter()
-                wp.launch(kernel, dim=(ens.n_traj, ens.n_drop),
-                          inputs=[ens.pos, ens.hist, ens.step, q, calls, outs[k]], device="cpu")
-                wp.synchronize_device("cpu")
-                walls[k].append(time.perf_counter() - t)
-    med = {k: statistics.median(w[1:]) for k, w in walls.items()}
-    for k, w in walls.items():
-        print(f"{k:>10s}: median {1e9 * med[k] / terms:.2f} ns/term, min {1e9 * min(w[1:]) / terms:.2f}")
-    same = np.array_equal(outs["this tree"].numpy(), outs[args.commit].numpy())
-    print(f"this tree / {args.commit} = {med['this tree'] / med[args.commit]:.3f}; "
-          f"the sums are {'bit for bit the same' if same else 'different'}")
+        numerics = Numerics(dt=0.0625, tiers="brute", bessel="exact") if args.brute else Numerics(dt=0.0625)
+        kernels = {"this tree": probe.VARIANTS["full"], args.commit: probe_b.VARIANTS["full"]}
+        structs = {args.commit: lambda q: struct_like(q, walker_b, old_layout, args.brute)}
+        rows, outs = time_probes(*_launch(64), numerics, kernels, repeats=args.repeats,
+                                 calls=2 if args.brute else 8, structs=structs)
+    for k, r in rows.items():
+        print(f"{k:>10s}: median {r['median_ns']:.2f} ns/term, min {r['min_ns']:.2f}")
+    same = np.array_equal(outs["this tree"], outs[args.commit])
+    ratio = rows["this tree"]["median_ns"] / rows[args.commit]["median_ns"]
+    print(f"this tree / {args.commit} = {ratio:.3f}; the sums are {'bit for bit the same' if same else 'different'}")
 
 
 if __name__ == "__main__":
