@@ -10,7 +10,7 @@ loop. Kernels only.
 
 import warp as wp
 
-from hom.kernels import lanes, walker
+from hom.kernels import walker
 from hom.kernels.walker import HistoryQuadrature
 
 wp.set_module_options(walker.MODULE_OPTIONS)
@@ -19,8 +19,7 @@ wp.set_module_options(walker.MODULE_OPTIONS)
 @wp.func
 def push_no_exp(rho: wp.vec4d, rho2: wp.vec4d, a: wp.vec4d, q: HistoryQuadrature) -> wp.vec4d:
     """push_factor without its damping exponential."""
-    b = lanes.bessel_pair4(rho, q.bessel, q.inv_delta, q.x_table)
-    return b[1] + wp.cw_mul(a + a, b[0])
+    return walker.push_radial(rho, a, q)
 
 
 @wp.func

@@ -8,11 +8,12 @@ History layout: ``hist[b, j, s % cap]`` is droplet j's position at absolute step
 step n reads lags 1 ... cap - 1 (steps n-1 ... n-cap+1) and, as its lag 0, slot n % cap, which
 is beyond every lag and takes the positions the sum evaluates at: advance_heun writes the
 positions there before the predictor and the predicted ones into slot (n+1) % cap before the
-corrector; stamp_now does it before a force or height evaluation. The history integral over past lags l (z = l dt) is
-an end-corrected (Gregory) trapezoid sum on tiers of growing spacing (hom.quadrature): the newest
-lags at every step, older ones on grids of absolute steps divisible by the tier's stride, so the
-nodes of a tier never move as time advances. One tier of stride 1 is the brute-force sum. The
-nodes and weights repeat with the step modulo the largest stride and are tabulated on the host.
+corrector; stamp_now does it before a force or height evaluation. The history integral over
+past lags l (z = l dt) is an end-corrected (Gregory) trapezoid sum on tiers of growing spacing
+(hom.quadrature): the newest lags at every step, older ones on grids of absolute steps
+divisible by the tier's stride, so the nodes of a tier never move as time advances. One tier of
+stride 1 is the brute-force sum. The nodes and weights repeat with the step modulo the largest
+stride and are tabulated on the host.
 """
 
 import re
@@ -56,8 +57,8 @@ class HistoryQuadrature:
     shared by all trajectories at a lag is computed once, on the host.
     exp_table[n] = exp(-n / EXP_PER_UNIT) (exp_neg4). bessel[k][2m], bessel[k][2m + 1]: the
     coefficients of t^m of the cubics of J0 and J1/x on x = (k + t) / inv_delta, t in [0, 1)
-    (one 64-byte row per interval; hom.numerics.bessel_cubics), used where all four lanes are below x_table (x_table = 0: the exact Bessel
-    functions everywhere);
+    (one 64-byte row per interval; hom.numerics.bessel_cubics), used where all four lanes are
+    below x_table (x_table = 0: the exact Bessel functions everywhere);
     coupling[i, j]: the weight of droplet j's wave in the force on droplet i relative to i's own,
     phase_i phase_j beta_ij / beta_ii (bounce signs, docs/model.md section 5.5; unequal droplets,
     section 1.1); source_weight[j]: the weight of droplet j's wave in the height, phase_j
@@ -80,6 +81,13 @@ class HistoryQuadrature:
 
 
 @wp.func
+def push_radial(rho: wp.vec4d, a: wp.vec4d, q: HistoryQuadrature) -> wp.vec4d:
+    """J1(rho)/rho + 2 a J0(rho), four lags at once: push_factor before its damping exponential."""
+    b = bessel_pair4(rho, q.bessel, q.inv_delta, q.x_table)
+    return b[1] + wp.cw_mul(a + a, b[0])
+
+
+@wp.func
 def push_factor(rho: wp.vec4d, rho2: wp.vec4d, a: wp.vec4d, q: HistoryQuadrature) -> wp.vec4d:
     """Four lags at once (lanes), at separations d = r - p of length rho (rho2 = rho^2; a =
     alpha_hat / (z + eps)): the factor f with -grad_r of J0(|r - p|) exp(-a |r - p|^2) = f d,
@@ -88,14 +96,14 @@ def push_factor(rho: wp.vec4d, rho2: wp.vec4d, a: wp.vec4d, q: HistoryQuadrature
     droplet's own term at lag 0 is exactly 0). With alpha_hat = 0, a = 0 and f = J1(rho)/rho
     exactly (exp_neg4(0) = 1).
     """
-    b = bessel_pair4(rho, q.bessel, q.inv_delta, q.x_table)
-    return wp.cw_mul(b[1] + wp.cw_mul(a + a, b[0]), exp_neg4(wp.cw_mul(a, rho2), q.exp_table))
+    return wp.cw_mul(push_radial(rho, a, q), exp_neg4(wp.cw_mul(a, rho2), q.exp_table))
 
 
 @wp.func
 def height_factor(rho: wp.vec4d, rho2: wp.vec4d, a: wp.vec4d, q: HistoryQuadrature) -> wp.vec4d:
     """The wave J0(rho) exp(-a rho^2) itself, four lags at once."""
-    return wp.cw_mul(bessel_pair4(rho, q.bessel, q.inv_delta, q.x_table)[0], exp_neg4(wp.cw_mul(a, rho2), q.exp_table))
+    j0 = bessel_pair4(rho, q.bessel, q.inv_delta, q.x_table)[0]
+    return wp.cw_mul(j0, exp_neg4(wp.cw_mul(a, rho2), q.exp_table))
 
 
 @wp.func
@@ -258,8 +266,8 @@ def advance_heun(
     """Advance trajectory b by n_steps modified-Euler (Heun) steps from absolute step step0.
 
     kappa_i r_i'' + r_i' = F_i(r, t) for droplet i, F_i = beta[i] times its history sum
-    (kappa [droplet], beta[i] = beta_ii; the coupling of the others is in q): predictor with F at (r_n, t_n), corrector with F at the predicted
-    (r*, t_n + dt), both with the full history. A trajectory whose speed exceeds speed_limit or
+    (kappa [droplet], beta[i] = beta_ii; the coupling of the others is in q): predictor with F
+    at (r_n, t_n), corrector with F at the predicted (r*, t_n + dt), both with the full history. A trajectory whose speed exceeds speed_limit or
     turns NaN is marked STATUS_DIVERGED and frozen; the others are unaffected.
     If split_halfwidth > 0 the ad hoc beam splitter acts once per droplet on entering |x| < it.
     """

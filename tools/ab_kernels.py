@@ -40,13 +40,13 @@ def kernels_at(commit: str, where: Path):
     pkg.mkdir()
     files = subprocess.run(["git", "ls-tree", "--name-only", f"{commit}:kernels"], cwd=ROOT,
                            capture_output=True, text=True, check=True).stdout.split()
+    if "probe.py" not in files:
+        raise SystemExit(f"ab_kernels: {commit} has no kernels/probe.py (the probe kernels came after a225cdf)")
     for f in files:
         text = subprocess.run(["git", "show", f"{commit}:kernels/{f}"], cwd=ROOT, capture_output=True,
                               text=True, check=True).stdout
         (pkg / f).write_text(text.replace("from hom.kernels import", f"from {name} import")
                              .replace("from hom.kernels.", f"from {name}."))
-    if "probe.py" not in files:
-        raise SystemExit(f"ab_kernels: {commit} has no kernels/probe.py (the probe kernels came after a225cdf)")
     sys.path.insert(0, str(where))
     return importlib.import_module(f"{name}.probe"), importlib.import_module(f"{name}.walker")
 
