@@ -47,9 +47,9 @@ def push_damping(rho: wp.vec4d, rho2: wp.vec4d, a: wp.vec4d, q: HistoryQuadratur
     return a
 
 
-def _probe(summed):
-    """A kernel calling ``summed`` for every (trajectory, droplet) at steps step, step - 1, ...,
-    step - repeats + 1 (each step's lag-0 slot holds that step's positions)."""
+def _probe(name, summed):
+    """Kernel ``probe_<name>`` calling ``summed`` for every (trajectory, droplet) at steps step,
+    step - 1, ..., step - repeats + 1 (each step's lag-0 slot holds that step's positions)."""
     def body(pos: wp.array2d(dtype=wp.vec2d), hist: wp.array3d(dtype=wp.vec2d), step: int,
              q: HistoryQuadrature, repeats: int, out: wp.array2d(dtype=wp.vec2d)):
         b, i = wp.tid()
@@ -60,15 +60,15 @@ def _probe(summed):
             acc += summed(b, i, pos[b, i], hist, step - k, q)
         out[b, i] = acc
 
-    return wp.Kernel(body, key=f"probe_{summed.key}")
+    return wp.Kernel(body, key=f"probe_{name}")
 
 
 #: The variants in stripping order, each a kernel (pos, hist, step, q, repeats, out).
-VARIANTS = {
-    "full": _probe(walker.history_force),
-    "no_exp": _probe(walker.history_sum(push_no_exp)),
-    "no_bessel": _probe(walker.history_sum(push_no_bessel)),
-    "no_sqrt": _probe(walker.history_sum(push_no_bessel, root=unrooted)),
-    "read_only": _probe(walker.history_sum(push_unit, root=unrooted)),
-    "loop_only": _probe(walker.history_sum(push_damping, gradient=False, root=unrooted)),
-}
+VARIANTS = {name: _probe(name, summed) for name, summed in {
+    "full": walker.history_force,
+    "no_exp": walker.history_sum(push_no_exp),
+    "no_bessel": walker.history_sum(push_no_bessel),
+    "no_sqrt": walker.history_sum(push_no_bessel, root=unrooted),
+    "read_only": walker.history_sum(push_unit, root=unrooted),
+    "loop_only": walker.history_sum(push_damping, gradient=False, root=unrooted),
+}.items()}
