@@ -61,7 +61,9 @@ stash() {
 install() {
     (cd "$STASH" && sha256sum -c --quiet SHA256SUMS) || { echo "gpu_check: a part is missing or damaged in $STASH"; exit 3; }
     rm -rf "$SITE" && mkdir -p "$SITE"
-    cat "$STASH"/warp.tar.xz.* | xz -d | tar -x -C "$SITE"
+    # Python's own xz and tar: the image's xz is not known to be there
+    cat "$STASH"/warp.tar.xz.* | $PY -c "import sys, tarfile
+tarfile.open(fileobj=sys.stdin.buffer, mode='r|xz').extractall(sys.argv[1], filter='data')" "$SITE"
     $PY -m pip install -q --no-index --no-deps --no-compile --target "$SITE" "$STASH"/*.whl
     # hom as pyproject.toml installs it (kernels/ as hom.kernels, data/presets/ as hom.presets),
     # copied: no build step, which would need setuptools' wheel support there
@@ -80,15 +82,17 @@ checks() {
     mkdir -p "$OUT"
     export PYTHONPATH="$SITE" PYTHONUNBUFFERED=1
     local preset=${PRESET:-paper} ref=${REFERENCE:-data/paper.nc} bench_n=${BENCH_TRAJECTORIES:-8192}
-    $PY -c "import warp as wp, hom; wp.init(); print('warp', wp.__file__, 'hom', hom.__file__, wp.get_devices())"
+    local py=("$PY" -P)  # -P: the working directory's hom/ (no kernels/ inside) must not shadow $SITE's
+    "${py[@]}" -c "import sys, warp as wp, hom; wp.init(); print('warp', wp.__file__, 'hom', hom.__file__, wp.get_devices())
+sys.exit(0 if hom.__file__.startswith(sys.argv[1]) else 'gpu_check: hom is not the one installed in ' + sys.argv[1])" "$SITE"
     command -v nvidia-smi > /dev/null && nvidia-smi --query-gpu=name,clocks.sm,clocks.max.sm --format=csv || true
-    limited "${BENCH_S:-120}" "bench dt 1/16" $PY -m hom bench --device "$DEVICE" --trajectories "$bench_n" \
+    limited "${BENCH_S:-120}" "bench dt 1/16" "${py[@]}" -m hom bench --device "$DEVICE" --trajectories "$bench_n" \
         --no-reference --repeats 3 --json "$OUT/bench_dt16.json" ${BENCH_ARGS:-}
-    limited "${BENCH_S:-120}" "bench dt 1/64" $PY -m hom bench --device "$DEVICE" --trajectories "$bench_n" \
+    limited "${BENCH_S:-120}" "bench dt 1/64" "${py[@]}" -m hom bench --device "$DEVICE" --trajectories "$bench_n" \
         --no-reference --repeats 3 --dt 0.015625 --json "$OUT/bench_dt64.json" ${BENCH_ARGS:-}
-    limited "${SWEEP_S:-240}" "sweep $preset" $PY -m hom sweep --preset "$preset" --device "$DEVICE" \
+    limited "${SWEEP_S:-240}" "sweep $preset" "${py[@]}" -m hom sweep --preset "$preset" --device "$DEVICE" \
         --out "$STASH/$preset.nc" --resume --quiet
-    [ -f "$STASH/$preset.nc" ] && limited 60 "compare with $ref" $PY -m hom compare "$ref" "$STASH/$preset.nc" \
+    [ -f "$STASH/$preset.nc" ] && limited 60 "compare with $ref" "${py[@]}" -m hom compare "$ref" "$STASH/$preset.nc" \
         | tee "$OUT/compare.txt"
     return 0
 }
