@@ -6,7 +6,8 @@
 # That machine reaches no package index and has no Warp, and one call carries at most 64 MiB
 # (the working tree, about 29 MB, included), while Warp's wheel is 150 MB. So Warp travels
 # packed (without its CPU compiler, its tests and examples: xz, about 80 MB) in parts, one part
-# per call, and waits in /tmp there between calls (the machine stays warm 30 s after a call):
+# per call, and waits in .gpu/stash there between calls (the device tool keeps ignored files of
+# the checkout while the machine is warm, 30 s after a call):
 #
 #   here:   bash tools/gpu_check.sh pack            # .gpu/part-1 ... .gpu/part-K (git-ignored)
 #   there:  for k < K: carry [".gpu/part-k"], command "bash tools/gpu_check.sh stash k"
@@ -20,7 +21,8 @@
 set -euo pipefail
 
 PART_MIB=${PART_MIB:-33}
-STASH=${STASH:-/tmp/hom_gpu}
+PACKED=${PACKED:-.gpu}  # where pack puts the parts and stash finds them
+STASH=${STASH:-$PWD/.gpu/stash}  # ignored files in the checkout stay there between calls
 SITE=${SITE:-/tmp/site}
 OUT=${OUT:-out/gpu_check}
 DEVICE=${DEVICE:-cuda:0}
@@ -34,7 +36,7 @@ pack() {
     local version work
     version=$($PY -c "import warp; print(warp.__version__)")
     work=$(mktemp -d)
-    rm -rf .gpu && mkdir -p .gpu
+    rm -rf "$PACKED" && mkdir -p "$PACKED"
     $PY -m pip download -q --no-deps --only-binary=:all: --python-version "$DEVICE_PY" \
         --implementation cp "${PLATFORMS[@]}" -d "$work" "warp-lang==$version" netCDF4 cftime
     (cd "$work" && $PY -m zipfile -e warp_lang-*.whl warp_site && rm -rf warp_site/warp/tests \
@@ -42,19 +44,19 @@ pack() {
         && tar -C warp_site -cf - . | xz -T0 -6 > warp.tar.xz && split -b "${PART_MIB}M" -d warp.tar.xz warp.tar.xz.)
     local parts=("$work"/warp.tar.xz.*) k=0
     for p in "${parts[@]}"; do
-        k=$((k + 1)); mkdir -p ".gpu/part-$k"; mv "$p" ".gpu/part-$k/"
+        k=$((k + 1)); mkdir -p "$PACKED/part-$k"; mv "$p" "$PACKED/part-$k/"
     done
-    mv "$work"/netcdf4-*.whl "$work"/cftime-*.whl ".gpu/part-$k/"  # the last part is the smallest
-    (cd .gpu && sha256sum part-*/* | sed 's#part-[0-9]*/##' > SHA256SUMS)
-    for d in .gpu/part-*; do cp .gpu/SHA256SUMS "$d/"; done
+    mv "$work"/netcdf4-*.whl "$work"/cftime-*.whl "$PACKED/part-$k/"  # the last part is the smallest
+    (cd "$PACKED" && sha256sum part-*/* | sed 's#part-[0-9]*/##' > SHA256SUMS)
+    for d in "$PACKED"/part-*; do cp "$PACKED/SHA256SUMS" "$d/"; done
     rm -rf "$work"
-    du -sh .gpu/part-*
+    du -sh "$PACKED"/part-*
     echo "$k parts: carry each in its own call; the last one with 'run $k'"
 }
 
 stash() {
     mkdir -p "$STASH"
-    cp ".gpu/part-$1"/* "$STASH/"
+    cp "$PACKED/part-$1"/* "$STASH/"
     ls -la "$STASH"
 }
 
@@ -101,9 +103,11 @@ selftest() {  # pack, stash and install here, then the checks on the CPU, small
     local scratch
     scratch=$(mktemp -d)
     $PY -m hom sweep --preset tiny --out "$scratch/reference.nc" --quiet
-    KEEP_CPU_COMPILER=1 pack
+    PACKED="$scratch/packed" KEEP_CPU_COMPILER=1 pack  # elsewhere: .gpu keeps the device's parts
     local k
-    for d in .gpu/part-*; do k=${d##*-}; STASH="$scratch/stash" stash "$k" > /dev/null; done
+    for d in "$scratch"/packed/part-*; do
+        k=${d##*-}; PACKED="$scratch/packed" STASH="$scratch/stash" stash "$k" > /dev/null
+    done
     STASH="$scratch/stash" SITE="$scratch/site" install
     STASH="$scratch/stash" SITE="$scratch/site" DEVICE=cpu PRESET=tiny REFERENCE="$scratch/reference.nc" \
         BENCH_TRAJECTORIES=8 BENCH_ARGS="--steps 64 --brute-steps 16" checks
