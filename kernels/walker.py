@@ -267,9 +267,10 @@ def advance_heun(
 
     kappa_i r_i'' + r_i' = F_i(r, t) for droplet i, F_i = beta[i] times its history sum
     (kappa [droplet], beta[i] = beta_ii; the coupling of the others is in q): predictor with F
-    at (r_n, t_n), corrector with F at the predicted (r*, t_n + dt), both with the full history. A trajectory whose speed exceeds speed_limit or
-    turns NaN is marked STATUS_DIVERGED and frozen; the others are unaffected.
-    If split_halfwidth > 0 the ad hoc beam splitter acts once per droplet on entering |x| < it.
+    at (r_n, t_n), corrector with F at the predicted (r*, t_n + dt), both with the full
+    history. A trajectory whose speed exceeds speed_limit or turns NaN is marked
+    STATUS_DIVERGED and frozen; the others are unaffected. If split_halfwidth > 0 the ad hoc
+    beam splitter acts once per droplet on entering |x| < it.
     """
     b = wp.tid()
     if status[b] != STATUS_OK:

@@ -3,8 +3,8 @@
 Loads a second copy of hom.kernels.probe under another module name, compiles it with flags B
 (the first copy keeps the kernels' own flags, A), and times the full history sum of both,
 interleaved, in one process on one core, at the bench's launch after 10 time units
-(hom.bench.time_probes). Across
-processes this machine varies by up to 2x; within one process the two copies see the same spells.
+(hom.bench.time_probes). Across processes this machine varies by up to 2x; within one process
+the two copies see the same spells.
 
     python tools/ab_flags.py                       # A: kernels' flags, B: Warp's defaults
     python tools/ab_flags.py --depth 4 --repeats 21 # B: the kernels' flags with SLP depth 4
