@@ -37,9 +37,11 @@ def lesser(a: wp.float64, b: wp.float64) -> wp.float64:
 
 
 @wp.func
-def greater(a: wp.float64, b: wp.float64) -> wp.float64:
-    """max(a, b) for numbers that are not NaN."""
-    return wp.where(a > b, a, b)
+def all_below(x: wp.vec4d, c: wp.float64) -> bool:
+    """Every lane of x below c (a NaN lane is not). LLVM packs the four compares into one vector
+    compare and a mask test; the maximum over the lanes it replaced took three shuffles, on the
+    one port that does them, which the term's gathers keep busy (README "Performance")."""
+    return x[0] < c and x[1] < c and x[2] < c and x[3] < c
 
 
 @wp.func
@@ -70,7 +72,7 @@ def exp_neg4(x: wp.vec4d, table: wp.array(dtype=wp.float64)) -> wp.vec4d:
     the degree-5 Taylor polynomial of exp(-r), r = x - n / EXP_PER_UNIT in [0, 1/64) (< 3e-14),
     and 0 for x >= EXP_CUT, where exp(-x) < 5e-18."""
     one = wp.vec4d(wp.float64(1.0))
-    if greater(greater(x[0], x[1]), greater(x[2], x[3])) < wp.float64(0.125):
+    if all_below(x, wp.float64(0.125)):
         p = wp.vec4d(_F8)
         p = wp.vec4d(_F7) - wp.cw_mul(x, p)
         p = wp.vec4d(_F6) - wp.cw_mul(x, p)
@@ -104,7 +106,7 @@ def bessel_pair4(x: wp.vec4d, table: wp.array(dtype=vec8d), inv_delta: wp.float6
     holding x when all four lanes lie below x_table (table[k]: the cubics on x = (k + t) /
     inv_delta, t in [0, 1), t^0 first, J0's and J1/x's coefficient of each power side by side),
     else exact (hom.kernels.bessel)."""
-    if greater(greater(x[0], x[1]), greater(x[2], x[3])) < x_table:
+    if all_below(x, x_table):
         u = x * inv_delta
         k = floor4(u)
         t = u - k
