@@ -82,3 +82,18 @@ def test_bessel_pair4_matches_scipy_inside_and_beyond_the_table():
         want_j1x = np.where(xs > 0, special.j1(xs) / safe, 0.5)
         assert np.max(np.abs(j0.numpy().ravel() - special.j0(xs))) < tol
         assert np.max(np.abs(j1x.numpy().ravel() - want_j1x)) < tol
+
+
+def test_a_nan_lane_takes_the_exact_path_and_stays_nan():
+    # a diverging partner can put one NaN separation beside finite ones; the lanes' range test
+    # must not let it index the table (int(NaN) is no row), and the others must stay exact
+    q = _quadrature("table")
+    block = np.array([[1.0, 2.5, np.nan, 30.0], [np.nan, np.nan, np.nan, np.nan]])
+    j0 = wp.zeros(len(block), dtype=wp.vec4d)
+    j1x = wp.zeros(len(block), dtype=wp.vec4d)
+    wp.launch(_bessel4, dim=len(block), inputs=[wp.array(block, dtype=wp.vec4d), q, j0, j1x])
+    got0, got1 = j0.numpy(), j1x.numpy()
+    finite = np.isfinite(block)
+    assert np.all(np.isnan(got0[~finite])) and np.all(np.isnan(got1[~finite]))
+    np.testing.assert_allclose(got0[finite], special.j0(block[finite]), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(got1[finite], special.j1(block[finite]) / block[finite], rtol=0, atol=1e-12)
