@@ -10,7 +10,8 @@
 # alternating; wall times go to OUT_DIR/times.tsv (version, sweep, seconds, exit status) and the
 # datasets to OUT_DIR/out/. SWEEPS (environment) picks the paper sweeps (default "paper_on paper_off").
 set -u
-out=$1; rounds=$2; shift 2
+# paths as the caller gave them: each run happens inside its worktree, so resolve them first
+out=$(realpath -m "$1"); rounds=$2; shift 2
 mkdir -p "$out/out" "$out/logs"
 log=$out/times.tsv
 run() {  # worktree config tag
@@ -25,6 +26,7 @@ run() {  # worktree config tag
   echo -e "$(basename "$tree")\t$tag\t$(echo "$e - $s" | bc)\t$rc" >> "$log"
 }
 pairs=("$@")
+for ((k = 1; k < ${#pairs[@]}; k += 2)); do pairs[k]=$(realpath -m "${pairs[k]}"); done
 for ((r = 1; r <= rounds; r++)); do
   for ((k = 0; k < ${#pairs[@]}; k += 2)); do
     run "${pairs[k]}" "${pairs[k+1]}/c_on.toml" "c_on_r$r"
