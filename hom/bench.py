@@ -35,15 +35,16 @@ DESCRIPTION = ("Time the engine (brute-force and tiered history sums) and the pl
 BENCH_D_HAT = 0.13
 
 #: Floating-point operations of one history term (one lane of kernels/walker.py push_factor and
-#: its share of history_sum), a fused multiply-add counted as 2, a square root as 1, floors,
-#: selects and conversions as 0 (README "Performance" derives them line by line): separation 2,
-#: rho^2 3, square root 1, Bessel pair 15 (range test 1, index 1, fraction 1, two cubics 12),
-#: J1/rho + 2 a J0 3, exponent 1, exponential 17 (range test 1, degree-8 polynomial 16; the
-#: table path where the exponent exceeds 1/8 has 16), damping product 1, x and y 2, weighted
-#: accumulation 4. The brute-force path's exact Bessel pair (hom.kernels.bessel) replaces the
-#: 15 by about 140 (two Clenshaw sums of degree 14 below x = 8; above, four of degree 10, two
+#: its share of history_sum), a fused multiply-add counted as 2, a square root as 1, compares,
+#: floors, selects and conversions as 0 (README "Performance" derives them line by line):
+#: separation 2, rho^2 3, square root 1, Bessel pair 14 (index 1, fraction 1, two cubics 12),
+#: J1/rho + 2 a J0 3, exponent 1, exponential 16 (degree-8 polynomial; the table path, where an
+#: exponent of the four reaches 1/8, has 14, so the count is an upper bound), damping product 1,
+#: x and y 2, weighted accumulation 4. The range tests (kernels/lanes.py all_below) are
+#: compares. The brute-force path's exact Bessel pair (hom.kernels.bessel) replaces the 14 by
+#: about 140 (two Clenshaw sums of degree 14 below x = 8; above, four of degree 10, two
 #: divisions, a square root, and a sine and a cosine counted as 20 each).
-FLOPS_PER_TERM = {"table": 49.0, "exact": 174.0}
+FLOPS_PER_TERM = {"table": 47.0, "exact": 173.0}
 #: Double-precision flops per cycle and core: 2 FMA units x (8 lanes with AVX-512, 4 with AVX2) x 2.
 FLOPS_PER_CYCLE = {"avx512f": 32.0, "avx2": 16.0}
 

@@ -37,3 +37,13 @@ def test_no_file_points_outside_the_project():
     assert (root / "docs" / "model.md").exists()
     for section in ("## 1.", "## 2.", "## 3.", "### 5.3", "### 5.5", "## 6."):
         assert section in (root / "docs" / "model.md").read_text()
+
+
+def test_readme_flop_table_adds_up_to_the_bench_ceiling():
+    """The honest books: the README's per-piece flops of a term sum to what hom.bench divides by."""
+    from hom.bench import FLOPS_PER_TERM
+
+    table = README.split("| piece | operations | flops |")[1].split("| **one term** | | **")
+    pieces = [line for line in table[0].splitlines() if line.startswith("| ") and not line.startswith("|---")]
+    total = sum(int(line.rstrip(" |").rsplit("|", 1)[1]) for line in pieces)
+    assert total == int(table[1].split("**")[0]) == FLOPS_PER_TERM["table"]
