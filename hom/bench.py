@@ -24,6 +24,7 @@ import numpy as np
 from hom.cf import LAMBDA_F
 from hom.device import default_threads, init_warp
 from hom.engine import Ensemble, Numerics
+from hom.errors import HomError
 from hom.launch import hom_launch
 from hom.paper import PAPER_POINTS
 from hom.params import from_bath
@@ -217,7 +218,12 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m hom.bench", description=DESCRIPTION,
                                  formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     add_arguments(ap)
-    return run(ap.parse_args(argv))
+    args = ap.parse_args(argv)
+    try:
+        return run(args)
+    except HomError as exc:
+        print(f"python -m hom.bench: error: {exc}", file=sys.stderr)
+        return 2
 
 
 def run(args: argparse.Namespace) -> int:
@@ -228,6 +234,7 @@ def run(args: argparse.Namespace) -> int:
             print(f"hom bench: --{name.replace('_', '-')} = {getattr(args, name)} is out of range; allowed: at least 1",
                   file=sys.stderr)
             return 2
+    Numerics(dt=args.dt, history=args.history, tol=args.tol)  # bad numerics fail before any output
     init_warp(args.device)  # start-up messages before the table
     p, pos, vel = _launch(args.trajectories)
     t_end = 250.0

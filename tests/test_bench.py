@@ -19,3 +19,11 @@ def test_bench_runs_and_reports_every_number(tmp_path):
     for key in ("terms_per_s", "kernel_share", "ratio_to_numpy", "ceiling_fraction"):
         assert key in data["rows"]["tiered"]
     assert "ceiling" in res.stdout and "x numpy" in res.stdout
+
+
+def test_bench_rejects_bad_numerics_in_one_line_before_any_output():
+    res = subprocess.run([sys.executable, "-m", "hom.bench", "--dt", "-1"], capture_output=True, text=True,
+                         timeout=120, cwd=ROOT)
+    assert res.returncode == 2
+    assert res.stdout == ""
+    assert res.stderr.strip().splitlines() == ["python -m hom.bench: error: dt = -1.0 is out of range; allowed (0, 0.5]"]
