@@ -12,6 +12,7 @@ of a term costs, from the variants of hom.kernels.probe on one core.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 import json
 import statistics
@@ -234,7 +235,7 @@ def run(args: argparse.Namespace) -> int:
             print(f"hom bench: --{name.replace('_', '-')} = {getattr(args, name)} is out of range; allowed: at least 1",
                   file=sys.stderr)
             return 2
-    Numerics(dt=args.dt, history=args.history, tol=args.tol)  # bad numerics fail before any output
+    numerics = Numerics(dt=args.dt, history=args.history, tol=args.tol)  # bad numerics fail before any output
     init_warp(args.device)  # start-up messages before the table
     p, pos, vel = _launch(args.trajectories)
     t_end = 250.0
@@ -247,7 +248,7 @@ def run(args: argparse.Namespace) -> int:
           f"device={args.device}, threads={threads}")
     rows = {}
     for label, tiers, bessel in (("brute", "brute", "exact"), ("tiered", "auto", "table")):
-        num = Numerics(dt=args.dt, history=args.history, tiers=tiers, bessel=bessel, tol=args.tol)
+        num = dataclasses.replace(numerics, tiers=tiers, bessel=bessel)
         steps = args.brute_steps if label == "brute" else args.steps
         wall, share, terms, plan = time_engine(p, pos, vel, num, steps=steps, threads=threads,
                                                device=args.device, repeats=args.repeats)
@@ -305,8 +306,7 @@ def run(args: argparse.Namespace) -> int:
             results["scaling"].append(dict(batch=n, traj_step_s=per, bytes_per_trajectory=mem))
             print(f"{n:7d} {1e6 * per:22.3f} {1.0 / (per * t_end / args.dt):15.4g} {mem:13d}")
     if args.breakdown:
-        num = Numerics(dt=args.dt, history=args.history, tol=args.tol)
-        results["breakdown"] = time_breakdown(p, pos, vel, num, repeats=max(args.repeats, 9))
+        results["breakdown"] = time_breakdown(p, pos, vel, numerics, repeats=max(args.repeats, 9))
         print_breakdown(results["breakdown"])
     if args.json:
         args.json.write_text(json.dumps(results, indent=2))
