@@ -160,13 +160,10 @@ def time_probes(p, pos, vel, numerics: Numerics, kernels: dict, *, repeats: int,
 
 
 def time_breakdown(p, pos, vel, numerics: Numerics, *, repeats: int, calls: int = 8) -> dict[str, dict]:
-    """ns per history term (one core) of each variant of hom.kernels.probe (:func:`time_probes`)."""
-    import warp as wp
-
+    """ns per history term (one core) of each variant of hom.kernels.probe (:func:`time_probes`,
+    which starts Warp and compiles the probe in its first, dropped round)."""
     from hom.kernels import probe
 
-    init_warp("cpu")
-    wp.load_module(probe, device="cpu")
     return time_probes(p, pos, vel, numerics, probe.VARIANTS, repeats=repeats, calls=calls)[0]
 
 
