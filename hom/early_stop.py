@@ -1,56 +1,120 @@
 """Early stop of decided pairs: the bound of docs/model.md section 5.3.
 
-A pair that is far apart and receding stops stepping once the largest change its partner's wave
-can still force on the pair's relative velocity is below the pair's recession speed, so that the
-separation keeps growing. Units: lengths in 1/k_F, time in T_F M_e, speeds in 1/(k_F T_F M_e).
+A pair that has stayed far apart and receding for a sustained interval stops stepping once the
+largest change its partner's wave can still force on the pair's relative velocity, now or later,
+is below half the pair's recession speed, so that the separation keeps growing. Units: lengths
+in 1/k_F, time in T_F M_e, speeds in 1/(k_F T_F M_e).
 
-The bound, for droplet i with partner j at separation d and recession speed w = d' > 0:
+The bound, for droplet i with partner j. A pair is watched from the first check at which it is
+at least STOP_MIN_DISTANCE apart and receding; it stays watched while every later check finds it
+so; d_lo and w_lo are the smallest separation and recession speed seen at the checks since then.
 
-1. Envelope (no partner heading needed). |J_1(x)|, |J_0(x)| <= B / sqrt(x) for x > 0. With
+1. Envelope (any partner heading). |J_1(x)|, |J_0(x)| <= B / sqrt(x) for x > 0. With
    u = alpha_hat rho^2 / (z + eps) the partner integrand's size is |J_1 + (2u/rho) J_0| e^-u
-   <= g(rho, z) = (B / sqrt(rho)) (1 + 2u/rho) e^-u, which is at most B / sqrt(rho) (damping
-   only lowers it) and decreases in rho for rho >= 1. The partner's past point at lag z is at
-   least rho_min = d - V_j z away, so |F_partner| <= A = beta int_0^W e^-z g(rho_min, z) dz,
-   whatever its heading; with alpha_hat = 0 that is beta B int_0^W e^-z rho_min^(-1/2) dz.
-2. Future impulse. Far away the partner force oscillates with period 2 pi in d under that
-   envelope while d grows at w; for an oscillation with a decreasing envelope every partial
-   integral is at most 2 A / w (integration by parts), so the sideways impulse still to come is
-   at most 2 A / w.
-3. Turn. A sideways impulse I turns a walker's heading by I / (V M) at linear order, with M the
-   sideways (zero-frequency) effective mass of the walker, kappa plus the wave's added mass
-   (:func:`hom.free_walker.sideways_mass`; kappa + beta / (2 (1 + V^2)^{3/2}) at alpha_hat = 0). So
-   droplet i turns by at most b_i = 2 A_i / (w V_i M).
-4. Rebinding needs the separation to stop growing. Turning both headings by at most b_1, b_2
-   changes the relative velocity by at most V_1 b_1 + V_2 b_2; the separation keeps growing
-   while that stays below w (for straight walkers w only grows as they part). The pair stops
-   when V_1 b_1 + V_2 b_2 < w and each b_i <= STOP_MAX_LINEAR_TURN (the linear order of 3).
-   For two walkers parting at an opening angle theta, w = 2 V sin(theta / 2): each may turn by
-   about half the opening angle, not by a fixed amount.
-5. No droplet stops while a beam-splitter crossing is ahead of it: with the splitter on, each
+   <= g(rho, z) = (B / sqrt(rho)) (1 + 2u/rho) e^-u, at most B / sqrt(rho) and decreasing in
+   rho for rho >= 1. The partner's past point at lag z is at least rho_min = d - V_j z away, so
+   |F_partner| <= A(d) = beta int_0^W e^-z g(rho_min, z) dz; A decreases as d grows.
+2. Impulse. Far away the partner force oscillates with period 2 pi in d under that envelope while
+   d grows at no less than w; every partial integral of such an oscillation is at most
+   2 A / w (integration by parts), for each component of the force, sideways and in-line.
+3. Whole response. A free walker's velocity answers a push through its impulse responses h
+   (:func:`hom.free_walker.impulse_responses`, sideways and in-line). For a force F with partial
+   integrals I(s), v(t) = h(0) I(t) + int h'(t - s) I(s) ds, so |v(t)| <= R sup |I| with
+   R = |h(0)| + TV(h): the total variation, which includes the sideways overshoot (h jumps to
+   1/kappa before it settles at 1/M) and the in-line (speed) response. The response still to
+   come, after now, to the forces since the pair was first watched is at most 2 R sup |I|
+   (what it is now and what it will be, each at most R sup |I|).
+4. Forces from before the watch. Their response still to come is at most
+   F_max int_S^inf TV(h on [s, inf)) ds, with S the time watched and F_max the largest force a
+   partner can exert (the responses have settled by S: :data:`STOP_SUSTAIN`).
+5. No rebinding. With P_i the sum of 3 and 4 for droplet i, taken with 2 A(d_lo) / (w_lo / 2),
+   the relative velocity changes by at most P_1 + P_2. When that is below w_lo / 2 the
+   recession speed stays above w_lo / 2 forever (which is what step 2 assumed), so the
+   separation keeps growing. The pair stops when P_1 + P_2 < w_lo / 2, it has been watched for
+   STOP_SUSTAIN, and each droplet's heading and speed change by at most STOP_MAX_LINEAR_TURN
+   (the linear order of 3).
+6. No droplet stops while a beam-splitter crossing is ahead of it: with the splitter on, each
    droplet must have crossed already, or be outside the strip and moving away from it.
 
-The argument needs M > 0 (a walker stable to sideways pushes) and two droplets; where it does
-not hold, :func:`covers` says why and the early stop is off there.
+The argument needs a free walker whose response to a push settles (a walker stable to pushes)
+and two droplets; where it does not hold, :func:`covers` says why and the early stop is off
+there.
 """
 
 from __future__ import annotations
 
+import functools
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
-from hom.free_walker import sideways_mass
+from hom.free_walker import RESPONSE_HORIZON, impulse_responses
+from hom.params import ModelParams
 
-#: Pairs are checked every STOP_CHECK_EVERY [T_F M_e] and only at least STOP_MIN_DISTANCE
-#: [1/k_F] apart (twice the classifier's unbound separation).
+#: Pairs are checked every STOP_CHECK_EVERY [T_F M_e] and watched only while at least
+#: STOP_MIN_DISTANCE [1/k_F] apart (twice the classifier's unbound separation) and receding.
 STOP_CHECK_EVERY = 5.0
 STOP_MIN_DISTANCE = 60.0
-#: Largest heading change [rad] for which step 3's linear response is used.
+#: A pair must have been watched this long [T_F M_e] (one history window) before it may stop.
+STOP_SUSTAIN = 20.0
+#: Largest heading change [rad] (and relative speed change) for which linear response is used.
 STOP_MAX_LINEAR_TURN = math.pi / 8.0
 #: sup over x > 0 of sqrt(x) |J_1(x)| and sqrt(x) |J_0(x)| is below this (tests/test_early_stop.py)
 BESSEL_ENVELOPE = 0.83
+#: sup over x of |J_1(x)| is below this (0.5819; tests/test_early_stop.py)
+BESSEL_J1_MAX = 0.59
+#: A response whose total variation over the horizon's second half exceeds this fraction of
+#: its whole has not settled: the walker is unstable or barely stable to pushes.
+SETTLED_FRACTION = 1e-3
 #: Lag nodes of the envelope integral of step 1 (Simpson's rule on [0, W]).
 _LAG_NODES = 401
+
+
+@dataclass(frozen=True)
+class WalkerResponse:
+    """Step 3-4 numbers of one free walker. sideways, inline: R = |h(0)| + TV(h) [1/(k_F T_F M_e)
+    per unit impulse]; sideways_tail, inline_tail: int_S^inf TV(h on [s, inf)) ds [per unit
+    force]; settled: both responses settle within the horizon."""
+
+    speed: float
+    sideways: float
+    inline: float
+    sideways_tail: float
+    inline_tail: float
+    settled: bool
+
+
+def _total_variation(h: np.ndarray) -> float:
+    return float(abs(h[0]) + np.abs(np.diff(h)).sum())
+
+
+def _tail_integral(t: np.ndarray, h: np.ndarray, start: float) -> float:
+    jumps = np.abs(np.diff(h))
+    remaining = np.cumsum(jumps[::-1])[::-1]  # TV of h on [t_k, horizon]
+    dt = t[1] - t[0]
+    return float(remaining[t[:-1] >= start].sum() * dt)
+
+
+def _settled(h: np.ndarray) -> bool:
+    half = np.abs(np.diff(h[h.size // 2:])).sum()
+    return bool(np.isfinite(half) and half <= SETTLED_FRACTION * _total_variation(h))
+
+
+@functools.lru_cache(maxsize=512)
+def _response(kappa: float, beta: float, alpha_hat: float, memory: float) -> WalkerResponse:
+    own = ModelParams(kappa=kappa, beta=beta, alpha_hat=alpha_hat, memory=memory)
+    t, side, inline = impulse_responses(own)
+    with np.errstate(over="ignore", invalid="ignore"):
+        settled = _settled(side) and _settled(inline)
+        return WalkerResponse(own.speed, _total_variation(side), _total_variation(inline),
+                              _tail_integral(t, side, STOP_SUSTAIN), _tail_integral(t, inline, STOP_SUSTAIN),
+                              settled)
+
+
+def walker_response(own) -> WalkerResponse:
+    """Steps 3-4 for one droplet alone (ModelParams of a walking droplet)."""
+    return _response(own.kappa, own.beta, own.alpha_hat, own.memory)
 
 
 def covers(params, n_droplets: int = 2) -> str | None:
@@ -63,9 +127,9 @@ def covers(params, n_droplets: int = 2) -> str | None:
         own = drops.own(i)
         if not own.walks:
             return "the droplet does not walk"
-        if sideways_mass(own) <= 0.0:
-            return (f"sideways effective mass {sideways_mass(own):.3g} <= 0 (the walker is unstable to "
-                    "sideways pushes)")
+        if not walker_response(own).settled:
+            return (f"the walker's response to a push has not settled by t = {RESPONSE_HORIZON:g} (a walker "
+                    "unstable to pushes)")
     return None
 
 
@@ -84,24 +148,48 @@ def partner_envelope(d: np.ndarray, partner_speed: np.ndarray, beta: float, alph
     return beta * BESSEL_ENVELOPE * (w * np.exp(-z) * damping / np.sqrt(rho)).sum(axis=1)
 
 
-def turn_bounds(pos: np.ndarray, vel: np.ndarray, params, history: float):
-    """Steps 1-3 for pairs pos, vel [trajectory, 2, 2]: (b [trajectory, 2] largest future heading
-    change of each droplet [rad], speeds [trajectory, 2], w [trajectory] recession speed, d)."""
+def largest_partner_force(beta: float, alpha_hat: float, memory: float) -> float:
+    """F_max of step 4: |J_1| <= 0.59 and 2 c rho |J_0| e^(-c rho^2) <= sqrt(2 c) e^(-1/2) with
+    c = alpha_hat / (z + eps) <= alpha_hat M_e, under int e^-z dz = 1."""
+    return beta * (BESSEL_J1_MAX + math.sqrt(2.0 * alpha_hat * memory) * math.exp(-0.5))
+
+
+def pending_changes(d_lo: np.ndarray, w_lo: np.ndarray, params, history: float):
+    """Steps 1-4 for watched pairs: (P [n, 2] bound on each droplet's velocity change still to
+    come, turn [n, 2] its largest heading or relative speed change, speeds (2,))."""
     drops = params.per_droplet(2)
+    responses = [walker_response(drops.own(i)) for i in range(2)]
+    speeds = np.array([r.speed for r in responses])
+    floor = 0.5 * np.asarray(w_lo)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        change, turn = [], []
+        for i, r in enumerate(responses):
+            j = 1 - i
+            a = partner_envelope(d_lo, np.full(np.size(d_lo), speeds[j]), drops.beta[i][j], drops.alpha_hat,
+                                 drops.memory, history)
+            impulse = np.where(floor > 0, 2.0 * a / floor, np.inf)
+            f_max = largest_partner_force(drops.beta[i][j], drops.alpha_hat, drops.memory)
+            change.append(2.0 * (r.sideways + r.inline) * impulse + f_max * (r.sideways_tail + r.inline_tail))
+            turn.append(2.0 * max(r.sideways, r.inline) * impulse / r.speed)
+    return np.stack(change, axis=1), np.stack(turn, axis=1), speeds
+
+
+def bound_holds(d_lo: np.ndarray, w_lo: np.ndarray, params, history: float = 20.0) -> np.ndarray:
+    """Step 5 for pairs watched long enough: True where they can no longer rebind."""
+    change, turn, _ = pending_changes(d_lo, w_lo, params, history)
+    return np.all(turn <= STOP_MAX_LINEAR_TURN, axis=1) & (change.sum(axis=1) < 0.5 * np.asarray(w_lo))
+
+
+def separation_and_recession(pos: np.ndarray, vel: np.ndarray):
+    """d [n] and w = d' [n] of pairs pos, vel [n, 2, 2]."""
     rel = pos[:, 1] - pos[:, 0]
     d = np.linalg.norm(rel, axis=-1)
     w = np.einsum("ni,ni->n", rel, vel[:, 1] - vel[:, 0]) / np.maximum(d, 1e-300)
-    speeds = np.linalg.norm(vel, axis=-1)
-    mass = np.array([sideways_mass(drops.own(i)) for i in range(2)])
-    envelope = np.stack([partner_envelope(d, speeds[:, 1 - i], drops.beta[i][1 - i], drops.alpha_hat, drops.memory,
-                                          history) for i in range(2)], axis=1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        b = np.where((w > 0)[:, None], 2.0 * envelope / (w[:, None] * np.maximum(speeds, 1e-300) * mass), np.inf)
-    return b, speeds, w, d
+    return d, w
 
 
 def splitter_ahead(pos: np.ndarray, vel: np.ndarray, split_done: np.ndarray, halfwidth: float) -> np.ndarray:
-    """Step 5: pairs [trajectory] with a droplet that may still enter the strip |x| < halfwidth."""
+    """Step 6: pairs [trajectory] with a droplet that may still enter the strip |x| < halfwidth."""
     if halfwidth <= 0.0:
         return np.zeros(pos.shape[0], dtype=bool)
     x, vx = pos[..., 0], vel[..., 0]
@@ -109,23 +197,39 @@ def splitter_ahead(pos: np.ndarray, vel: np.ndarray, split_done: np.ndarray, hal
     return ~np.all(clear, axis=1)
 
 
-def decided(pos: np.ndarray, vel: np.ndarray, params, *, history: float = 20.0,
-            split_done: np.ndarray | None = None, split_halfwidth: float = 0.0) -> np.ndarray:
-    """Pairs [trajectory] that can no longer rebind by the bound above (False where it does not
-    apply). pos, vel [trajectory, 2, 2]; params: ModelParams or DropletParams; split_done
-    [trajectory, 2] (0/1) with the splitter on."""
-    safe = np.zeros(pos.shape[0], dtype=bool)
-    if pos.shape[1] != 2 or covers(params, pos.shape[1]) is not None:
+class StopWatch:
+    """Watches n pairs across checks and says which can no longer rebind (steps 1-6).
+
+    ``check(t, pos, vel)`` is called every STOP_CHECK_EVERY with pos, vel [n, 2, 2]; it returns
+    the pairs [n] (bool) that pass now. Where :func:`covers` fails nothing ever passes.
+    """
+
+    def __init__(self, params, n: int, *, history: float = 20.0, split_halfwidth: float = 0.0):
+        self.params = params
+        self.history = history
+        self.split_halfwidth = split_halfwidth
+        self.active = covers(params, 2) is None
+        self.since = np.full(n, np.nan)  # time the pair was first watched (NaN: not watched)
+        self.d_lo = np.full(n, np.inf)
+        self.w_lo = np.full(n, np.inf)
+
+    def check(self, t: float, pos: np.ndarray, vel: np.ndarray, split_done: np.ndarray | None = None) -> np.ndarray:
+        n = pos.shape[0]
+        if not self.active or pos.shape[1] != 2:
+            return np.zeros(n, dtype=bool)
+        d, w = separation_and_recession(pos, vel)
+        far = (d >= STOP_MIN_DISTANCE) & (w > 0)
+        start = far & np.isnan(self.since)
+        self.since[start] = t
+        self.d_lo[start], self.w_lo[start] = np.inf, np.inf
+        self.since[~far] = np.nan
+        self.d_lo = np.where(far, np.minimum(self.d_lo, d), np.inf)
+        self.w_lo = np.where(far, np.minimum(self.w_lo, w), np.inf)
+        ready = far & (t - self.since >= STOP_SUSTAIN - 1e-9)
+        if self.split_halfwidth > 0.0:
+            done = np.zeros(pos.shape[:2], dtype=int) if split_done is None else split_done
+            ready &= ~splitter_ahead(pos, vel, done, self.split_halfwidth)
+        safe = np.zeros(n, dtype=bool)
+        if ready.any():
+            safe[ready] = bound_holds(self.d_lo[ready], self.w_lo[ready], self.params, self.history)
         return safe
-    rel = pos[:, 1] - pos[:, 0]
-    d = np.linalg.norm(rel, axis=-1)
-    # only pairs far apart and receding can pass: bound those alone (the same numbers, less work)
-    far = (d >= STOP_MIN_DISTANCE) & (np.einsum("ni,ni->n", rel, vel[:, 1] - vel[:, 0]) > 0)
-    if not far.any():
-        return safe
-    b, speeds, w, _ = turn_bounds(pos[far], vel[far], params, history)
-    safe[far] = np.all(b <= STOP_MAX_LINEAR_TURN, axis=1) & ((speeds * b).sum(axis=1) < w)
-    if split_halfwidth > 0.0:
-        done = np.zeros(pos.shape[:2], dtype=int) if split_done is None else split_done
-        safe &= ~splitter_ahead(pos, vel, done, split_halfwidth)
-    return safe

@@ -232,6 +232,7 @@ def _run_shard(params, positions, velocities, numerics, device, marks, split_fli
     decided_step = np.full(n_traj, -1, dtype=np.int64)
     checks = set()
     if early_stop:
+        watch = early_stop_rule.StopWatch(params, n_traj, history=numerics.history, split_halfwidth=split_halfwidth)
         every = max(1, int(round(early_stop_rule.STOP_CHECK_EVERY / numerics.dt)))
         checks = set(range(every, marks[-1], every))
     record = {m: k for k, m in enumerate(marks)}
@@ -245,8 +246,7 @@ def _run_shard(params, positions, velocities, numerics, device, marks, split_fli
         pos, vel, status = ens.state()
         if step in checks:
             split_done = ens.split_done.numpy() if split_halfwidth > 0.0 else None
-            new = (decided_step < 0) & (status == 0) & early_stop_rule.decided(
-                pos, vel, params, history=numerics.history, split_done=split_done, split_halfwidth=split_halfwidth)
+            new = (decided_step < 0) & (status == 0) & watch.check(step * numerics.dt, pos, vel, split_done)
             if np.any(new):
                 decided_step[new] = step
                 status[new] = status_codes.DECIDED
@@ -282,7 +282,7 @@ def run_batch(
     """Integrate a batch; return positions, velocities [trajectory, droplet, record, 2], status
     (and, with ``return_decided``, decided_at [trajectory] in T_F M_e, NaN if never stopped).
 
-    With ``early_stop`` a pair that can no longer rebind (:func:`hom.early_stop.decided`) stops
+    With ``early_stop`` a pair that can no longer rebind (:class:`hom.early_stop.StopWatch`) stops
     stepping; its records after that continue it as two straight free walkers. Where the bound
     does not cover the parameters (:func:`hom.early_stop.covers`) nothing stops. On the CPU the batch is split
     into ``threads`` contiguous shards stepped concurrently (Warp releases the GIL during a CPU

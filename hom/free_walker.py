@@ -7,6 +7,8 @@ from __future__ import annotations
 import functools
 import math
 
+import numpy as np
+
 from scipy import integrate, optimize, special
 
 
@@ -82,3 +84,72 @@ def _cached_mass(kappa: float, beta: float, alpha_hat: float, memory: float, v: 
 
     value, _ = integrate.quad(integrand, 0.0, 60.0, limit=400, epsabs=1e-13, epsrel=1e-12)
     return kappa + beta * value / v
+
+
+#: Impulse responses are followed to this time [T_F M_e]; a walker whose response has not
+#: settled by then is treated as not covered by the early stop's bound.
+RESPONSE_HORIZON = 100.0
+#: Lag window [T_F M_e] of the linearised memory (e^-20 of the kernel is left out).
+_RESPONSE_WINDOW = 20.0
+
+
+def _chord_force(rho, z, alpha_hat: float, eps: float):
+    """f(rho, z) and its rho-derivative: the force along the chord to a past point (without e^-z)."""
+    c = alpha_hat / (z + eps)
+    damp = np.exp(-c * rho * rho)
+    j0, j1 = special.j0(rho), special.j1(rho)
+    f = (j1 + 2.0 * c * rho * j0) * damp
+    with np.errstate(divide="ignore", invalid="ignore"):
+        j1_over = np.where(rho > 1e-8, j1 / np.where(rho > 1e-8, rho, 1.0), 0.5)
+    j1_prime = j0 - j1_over
+    df = (j1_prime + 2.0 * c * j0 - 2.0 * c * rho * j1) * damp - 2.0 * c * rho * f
+    f_over_rho = (j1_over + 2.0 * c * j0) * damp
+    return f_over_rho, df
+
+
+def impulse_responses(params, *, dt: float | None = None):
+    """Velocity responses of a straight free walker to a unit impulse at t = 0, from the
+    memory equation linearised about steady walking (docs/model.md section 5.3).
+
+    A sideways displacement eta(t) of a walker along x at speed V pushes it sideways with
+    beta int_0^inf [eta(t) - eta(t - z)] f(Vz, z) / (Vz) e^-z dz, and an in-line displacement
+    xi(t) with beta int_0^inf [xi(t) - xi(t - z)] f'(Vz, z) e^-z dz (f' = df/drho), so that
+    kappa u' + u = that force + the push, u the velocity perturbation. Returns (t [n] in T_F M_e,
+    sideways [n], in-line [n]), both in 1/(k_F T_F M_e) per unit impulse; each starts at 1/kappa,
+    the sideways one tends to 1/M (:func:`sideways_mass`) and the in-line one to 0.
+    """
+    v = params.speed
+    kappa = params.kappa
+    if dt is None:
+        dt = min(1.0 / 32.0, kappa / 8.0)
+    eps = 1.0 / params.memory
+    z = np.arange(1, int(round(_RESPONSE_WINDOW / dt)) + 1) * dt
+    f_over_rho, df = _chord_force(v * z, z, params.alpha_hat, eps)
+    weights = np.full(z.size, dt)
+    weights[-1] *= 0.5  # trapezoid on (0, W]; the z = 0 node multiplies p(t) - p(t) = 0
+    sideways = params.beta * weights * np.exp(-z) * f_over_rho / v
+    # a turned straight walker is a steady walker too (sum of kernel * z = 1 exactly); the
+    # quadrature misses that by O(dt^2), enough to grow a spurious slow mode over the horizon
+    sideways /= sideways @ z
+    kernels = (sideways, params.beta * weights * np.exp(-z) * df)
+    n = int(round(RESPONSE_HORIZON / dt)) + 1
+    lag = z.size
+    out = []
+    for kernel in kernels:
+        # p[lag + k] is the displacement at step k; p before the push is 0
+        p = np.zeros(lag + n)
+        u = np.empty(n)
+        u[0] = 1.0 / kappa
+        for k in range(n - 1):
+            past = p[lag + k - lag:lag + k][::-1]  # p(t - z_1), ..., p(t - z_W)
+            here = p[lag + k]
+            accel = (kernel @ (here - past) - u[k]) / kappa
+            p_pred = here + dt * u[k]
+            u_pred = u[k] + dt * accel
+            past_next = p[lag + k + 1 - lag:lag + k + 1][::-1]
+            past_next = past_next.copy()
+            accel_pred = (kernel @ (p_pred - past_next) - u_pred) / kappa
+            p[lag + k + 1] = here + 0.5 * dt * (u[k] + u_pred)
+            u[k + 1] = u[k] + 0.5 * dt * (accel + accel_pred)
+        out.append(u)
+    return np.arange(n) * dt, out[0], out[1]

@@ -5,11 +5,14 @@ table (README, Performance) and exits non-zero if any outcome differs.
 
 Families: paper, calibration_low / calibration_high (the coarse calibration preset's smallest and
 largest a_A), angles (60 to 150 degrees), out_of_phase, splitter, alpha0 (the paper preset with
-alpha_hat = 0). Same seeds on both sides.
+alpha_hat = 0), alpha0_crossings (B and D with alpha_hat = 0 crossing at 30, 45 and 60 degrees,
+10 tau), alpha0_grid (a direct point kappa = 0.2, beta = 3.2, alpha_hat = 0). Same seeds on both
+sides.
 """
 
 import argparse
 import copy
+import math
 import sys
 import tempfile
 import time
@@ -38,6 +41,20 @@ def _alpha0():
     return raw
 
 
+def _alpha0_crossings():
+    paper = {p["name"]: p for p in load_preset("paper").data["raw"]["points"]}
+    points = [dict(paper[name], alpha_model="none") for name in ("B", "D")]
+    return {"title": "B and D with alpha_hat = 0 at narrow crossing angles", "seed": 1, "points": points,
+            "tau": {"start": 0.0, "stop": 18.0 / (2.0 * math.pi), "count": 10},
+            "launch": {"angle_deg": [30.0, 45.0, 60.0]}, "run": {"t_end": 250.0}}
+
+
+def _alpha0_grid():
+    return {"title": "a direct point kappa = 0.2, beta = 3.2, alpha_hat = 0", "seed": 1,
+            "points": [{"name": "k0.2_b3.2", "kappa": 0.2, "beta": 3.2, "alpha_hat": 0.0, "memory": 10.0}],
+            "tau": {"start": 0.0, "stop": 18.0 / (2.0 * math.pi), "count": 10}, "run": {"t_end": 250.0}}
+
+
 FAMILIES = {
     "paper": lambda: load_preset("paper").data["raw"],
     "calibration_low": lambda: _calibration("low"),
@@ -46,6 +63,8 @@ FAMILIES = {
     "out_of_phase": lambda: load_preset("out_of_phase").data["raw"],
     "splitter": lambda: load_preset("splitter").data["raw"],
     "alpha0": _alpha0,
+    "alpha0_crossings": _alpha0_crossings,
+    "alpha0_grid": _alpha0_grid,
 }
 
 
