@@ -1,0 +1,61 @@
+"""Write data/presets/dip_map.toml: the dip map of the bath's parameter plane.
+
+Both drags of the paper (C = 0.17, 0.33), diameters 0.6 to 1.0 mm in 9 steps, and along each
+(C, diameter) curve 10 forcings Gamma/Gamma_F spaced evenly in log beta from beta = 3 (a lone
+walker covers 2 r_1 by t = 250) to beta = 25 (above the paper's "chasing or uncorrelated"
+beta = 20); the paper's six points A-F are added on their own curves with their own Gamma.
+a_A = 1.7 (the calibration), the growth-rate alpha, the paper's 19 tau, 30 realisations.
+
+    python tools/make_dip_map.py
+"""
+
+import math
+import pathlib
+
+import numpy as np
+
+from hom.paper import PAPER_POINTS
+from hom.params import CALIBRATED_A_A, from_bath
+
+PRESET = pathlib.Path(__file__).resolve().parents[1] / "data" / "presets" / "dip_map.toml"
+DRAGS = (0.17, 0.33)
+DIAMETERS = tuple(np.round(np.linspace(0.6, 1.0, 9), 3))
+BETA_RANGE = (3.0, 25.0)
+FORCINGS = 10
+#: the drag of each paper point, as the calibration decided it (data/presets/paper.toml)
+PAPER_DRAGS = {"A": 0.33, "B": 0.17, "C": 0.17, "D": 0.17, "E": 0.33, "F": 0.33}
+
+
+def gamma_for_beta(diameter, drag, beta):
+    """beta ~ (1 - Gamma)^-2 along a bath curve, so Gamma for a target beta is closed form."""
+    g0 = 0.8
+    b0 = from_bath(diameter_mm=diameter, gamma_ratio=g0, drag=drag, a_A=CALIBRATED_A_A).params.beta
+    return 1.0 - (1.0 - g0) * math.sqrt(b0 / beta)
+
+
+def point(name, diameter, gamma, drag):
+    return ["[[points]]", f'name = "{name}"', f"diameter_mm = {diameter:g}", f"gamma_ratio = {gamma:.6g}",
+            f"drag = {drag}", f"a_A = {CALIBRATED_A_A}", 'alpha_model = "growth_rate"', ""]
+
+
+def main():
+    betas = np.geomspace(*BETA_RANGE, FORCINGS)
+    lines = [f"# {line}" if line else "#" for line in __doc__.strip().splitlines()[:6]]
+    lines += ["# Written by tools/make_dip_map.py.", 'title = "hom: the dip map of the bath parameter plane"',
+              "seed = 28", ""]
+    for drag in DRAGS:
+        for d in DIAMETERS:
+            for beta in betas:
+                g = gamma_for_beta(d, drag, beta)
+                lines += point(f"C={drag} d={d:.2f} beta={beta:.2f}", d, g, drag)
+    for letter, drag in PAPER_DRAGS.items():
+        pt = PAPER_POINTS[letter]
+        lines += point(letter, pt["diameter_mm"], pt["gamma_ratio"], drag)
+    lines += ["[tau]", "start = 0.0", "stop = 2.864788975654116   # 18 / 2 pi lambda_F", "count = 19", "",
+              "[run]", "realisations = 30", "t_end = 250.0", "", "[output]", "chunk_size = 30", ""]
+    PRESET.write_text("\n".join(lines))
+    print(f"wrote {PRESET.relative_to(PRESET.parents[2])}: {sum(1 for x in lines if x == '[[points]]')} points")
+
+
+if __name__ == "__main__":
+    main()
