@@ -41,9 +41,11 @@ def probabilities(ds: xr.Dataset, *, z: float = 1.0) -> xr.Dataset:
         ds: a sweep dataset (:func:`open_sweep`).
         z: width of the Wilson interval in standard deviations.
     Returns:
-        Dataset with dims (point[, angle], tau, outcome_class): ``count`` and ``n`` (classified
-        realisations), ``probability``, its binomial ``error`` sqrt(p (1 - p) / n), and
-        ``wilson_low`` / ``wilson_high``; all dimensionless.
+        Dataset with dims (point[, angle], tau, outcome_class), points selectable by name
+        (``.sel(point="C")``): ``count`` and ``n`` (classified realisations), ``probability``,
+        ``wilson_low`` / ``wilson_high`` (the Wilson score interval of ``z`` sigma) and ``error``,
+        its half-width, which is not zero where no run (or every run) fell in a class: at 0 of
+        30 it is 0.016, where the plain binomial sqrt(p (1 - p) / n) would be 0. All dimensionless.
     """
     codes = ds["outcome"]
     n = (codes >= 0).sum("realisation")
@@ -51,17 +53,22 @@ def probabilities(ds: xr.Dataset, *, z: float = 1.0) -> xr.Dataset:
     counts = counts.assign_coords(outcome_class=CLASSES).transpose(..., "outcome_class")
     p = counts / n
     lo, hi = wilson_interval(counts, n, z)
-    out = xr.Dataset(
+
+    def var(values, long_name):
+        out = values.copy()
+        out.attrs = {"long_name": long_name, "units": "1"}  # no flag attributes: these are not flags
+        return out
+
+    return xr.Dataset(
         {
-            "count": counts.assign_attrs(long_name="realisations in class", units="1"),
-            "n": n.assign_attrs(long_name="classified realisations", units="1"),
-            "probability": p.assign_attrs(long_name="probability of class", units="1"),
-            "error": np.sqrt(p * (1 - p) / n).assign_attrs(long_name="binomial standard error", units="1"),
-            "wilson_low": lo.assign_attrs(long_name=f"Wilson interval low ({z:g} sigma)", units="1"),
-            "wilson_high": hi.assign_attrs(long_name=f"Wilson interval high ({z:g} sigma)", units="1"),
+            "count": var(counts, "realisations in class"),
+            "n": var(n, "classified realisations"),
+            "probability": var(p, "probability of class"),
+            "error": var(0.5 * (hi - lo), f"half-width of the Wilson interval ({z:g} sigma)"),
+            "wilson_low": var(lo, f"Wilson interval low ({z:g} sigma)"),
+            "wilson_high": var(hi, f"Wilson interval high ({z:g} sigma)"),
         }
     )
-    return out
 
 
 FAMILIES = {
@@ -235,14 +242,20 @@ def compare_sweeps(a: xr.Dataset, b: xr.Dataset) -> dict:
     def worst(r):
         return float(r.max()) if np.isfinite(r).any() else 0.0
 
-    oa = a.outcome.transpose("point", "tau", "realisation").values
-    ob = b.outcome.transpose("point", "tau", "realisation").values
+    dims = [d for d in ("point", "angle", "tau", "realisation") if d in a.outcome.dims]
+    oa = a.outcome.transpose(*dims).values
+    ob = b.outcome.transpose(*dims).values
     differ = oa != ob
     names = {int(o): o.name.lower() for o in Outcome}
-    listed = [{"point": str(a.point_name.values[k]), "tau": float(a.tau.values[t]),
-               "realisation": int(a.realisation.values[r]), "a": names.get(int(oa[k, t, r]), "?"),
-               "b": names.get(int(ob[k, t, r]), "?")}
-              for k, t, r in zip(*np.nonzero(differ))]
+    listed = []
+    for index in zip(*np.nonzero(differ)):
+        at = dict(zip(dims, index))
+        row = {"point": str(a.point_name.values[at["point"]])}
+        if "angle" in at:
+            row["angle"] = float(a.angle.values[at["angle"]])
+        row.update(tau=float(a.tau.values[at["tau"]]), realisation=int(a.realisation.values[at["realisation"]]),
+                   a=names.get(int(oa[index]), "?"), b=names.get(int(ob[index]), "?"))
+        listed.append(row)
     out = {"runs": int(a.outcome.size), "outcomes_differ": int(differ.sum()), "max_abs_dp": float(dp.max()),
            "max_dp_over_sigma": worst(ratio), "per_point": {}, "differences": listed}
     for k, name in enumerate(a.point_name.values):

@@ -98,14 +98,16 @@ def launch_groups(cfg: SweepConfig, todo: list[Chunk], *, threads: int = 1) -> l
 
 def run_sweep(cfg: SweepConfig, out, *, workers: int | None = None, scheduler: str | None = None,
               resume: bool = False, progress: bool = True, threads: int | None = None, command: str = "",
-              on_chunk_saved: Callable[[Chunk], None] | None = None) -> Path:
+              on_chunk_saved: Callable[[Chunk], None] | None = None, connect_timeout: float | None = None) -> Path:
     """Run (or finish) a sweep and write its netCDF.
 
     Args:
         cfg: a resolved config (:func:`hom.config.load`, :func:`hom.config.load_preset`).
         out: the netCDF file to write; finished chunks are kept in ``OUT.parts/`` meanwhile.
         workers: run on a local dask cluster of this many processes; scheduler: or on an
-            existing dask scheduler (an address); neither: on this machine.
+            existing dask scheduler (an address); neither: on this machine. connect_timeout: seconds
+            to wait for that scheduler (default :data:`CONNECT_TIMEOUT`) before a one-line error;
+            nothing is written before it answers.
         resume: finish an interrupted run from ``OUT.parts/``.
         progress: show a progress bar (tqdm) and notes on stderr.
         threads: CPU threads (embedded mode; default every core).
@@ -115,18 +117,39 @@ def run_sweep(cfg: SweepConfig, out, *, workers: int | None = None, scheduler: s
         The output path.
     """
     out = Path(out)
+    if out.is_dir():
+        raise ConfigError(f"--out {str(out)!r} is a folder; give a file, e.g. {str(out / 'sweep.nc')!r}")
     if not out.parent.exists():
         raise ConfigError(f"--out: folder {str(out.parent)!r} does not exist")
+    client = connect(scheduler, connect_timeout or CONNECT_TIMEOUT) if scheduler else None  # before anything is written
     lock = OutputLock(out)
-    lock.acquire()
     try:
-        return _run_locked(cfg, out, workers=workers, scheduler=scheduler, resume=resume, progress=progress,
+        lock.acquire()
+        return _run_locked(cfg, out, workers=workers, client=client, resume=resume, progress=progress,
                            threads=threads, command=command, on_saved=on_chunk_saved or (lambda c: None))
     finally:
         lock.release()
+        if client is not None:
+            client.close()
 
 
-def _run_locked(cfg, out, *, workers, scheduler, resume, progress, threads, command, on_saved) -> Path:
+#: Seconds to wait for a dask scheduler before giving up (``--connect-timeout``).
+CONNECT_TIMEOUT = 4.0
+
+
+def connect(scheduler: str, timeout: float = CONNECT_TIMEOUT):
+    """A dask Client on ``scheduler``, or a one-line ConfigError within ``timeout`` seconds."""
+    from dask.distributed import Client
+
+    try:
+        return Client(scheduler, timeout=f"{timeout}s")
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise ConfigError(f"--scheduler {scheduler!r}: no scheduler answered within {timeout:g} s "
+                          f"({exc.__class__.__name__}); start one with 'dask scheduler' and workers with "
+                          f"'dask worker {scheduler}', or leave out --scheduler") from None
+
+
+def _run_locked(cfg, out, *, workers, client, resume, progress, threads, command, on_saved) -> Path:
     from tqdm.auto import tqdm
 
     commit = git_commit()
@@ -136,7 +159,7 @@ def _run_locked(cfg, out, *, workers, scheduler, resume, progress, threads, comm
     todo = [c for c in chunks if not parts.has(c)]
     total = sum(c.size for c in chunks)
     device = cfg.section("run")["device"]
-    if not (scheduler or workers):
+    if not (client or workers):
         init_warp(device)  # compiled once, in the main thread, and before the bar: no start-up text inside it
         if progress:
             sys.stderr.write(f"hom: {device_summary(device, threads)}\n")
@@ -155,8 +178,8 @@ def _run_locked(cfg, out, *, workers, scheduler, resume, progress, threads, comm
     writer = threading.Thread(target=_load_writer_quietly, name="hom-load-writer", daemon=True)
     writer.start()
     try:
-        if scheduler or workers:
-            _run_dask(config_json, todo, save, workers=workers, scheduler=scheduler, device=device)
+        if client or workers:
+            _run_dask(config_json, todo, save, workers=workers, client=client, device=device)
         else:
             threads = threads or default_threads(device)
             _run_embedded(config_json, launch_groups(cfg, todo, threads=threads), save, threads=threads)
@@ -224,16 +247,11 @@ class _WarpInit:
         init_warp(self.device)
 
 
-def _run_dask(config_json, todo, save, *, workers, scheduler, device):
+def _run_dask(config_json, todo, save, *, workers, client, device):
     from dask.distributed import Client, LocalCluster, as_completed
 
     cluster = None
-    if scheduler:
-        try:
-            client = Client(scheduler, timeout="20s")
-        except (OSError, TimeoutError) as exc:
-            raise ConfigError(f"--scheduler {scheduler!r}: cannot connect ({exc.__class__.__name__})") from None
-    else:
+    if client is None:
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                dashboard_address=None, silence_logs=40)
         client = Client(cluster)
@@ -243,6 +261,6 @@ def _run_dask(config_json, todo, save, *, workers, scheduler, device):
         for fut in as_completed(futures):
             save(futures[fut], fut.result())
     finally:
-        client.close()
         if cluster is not None:
+            client.close()
             cluster.close()

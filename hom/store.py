@@ -111,6 +111,8 @@ class PartStore:
                 raise ConfigError(f"--resume: {self.dir} was made with a different config; "
                                   "use the same config and seed, or delete that folder")
             return
+        if resume:
+            sys.stderr.write(f"hom: --resume: nothing to resume at {self.dir}; computing every chunk\n")
         try:
             self.dir.mkdir(parents=True)
             _atomic_write_text(manifest, json.dumps({"config_sha256": self.digest}))
@@ -339,6 +341,15 @@ def open_sweep(path) -> xr.Dataset:
     if meanings != classes[: len(meanings)] or len(meanings) < len(classes) - 1:
         # a file from before the last class was added (promenade_circular) still reads: same codes
         raise DatasetError(f"{str(path)!r}: outcome classes {meanings} differ from this hom's {classes}")
+    return by_name(ds)
+
+
+def by_name(ds):
+    """The dataset with its points labelled by name, so ``ds.sel(point="C")`` selects point C
+    (``isel(point=k)`` still takes positions)."""
+    if "point_name" in ds and "point" in ds.dims:
+        ds = ds.assign_coords(point=[str(n) for n in ds.point_name.values])
+        ds["point"].attrs = {"long_name": "point name"}
     return ds
 
 

@@ -13,15 +13,26 @@ from pathlib import Path
 from hom.config import load, load_preset, preset_names
 from hom.errors import ConfigError, HomError
 from hom.plan import Chunk, plan_chunks  # noqa: F401  (public names of the sweep API)
-from hom.runner import run_chunk, run_chunks, run_sweep  # noqa: F401
+from hom.runner import CONNECT_TIMEOUT, run_chunk, run_chunks, run_sweep  # noqa: F401
 from hom.store import assemble, open_sweep, write_netcdf  # noqa: F401
+
+
+class _DefaultsFormatter(argparse.ArgumentDefaultsHelpFormatter):
+    """Shows a default only where there is one (not None, not a flag's False) and the help
+    text does not give it already."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if action.default in (None, False, argparse.SUPPRESS) or "(default" in text:
+            return text
+        return super()._get_help_string(action)
 
 
 class Parser(argparse.ArgumentParser):
     """argparse with one-line errors and exit status 2, and the defaults in every help line."""
 
     def __init__(self, *args, **kwargs):
-        kwargs.setdefault("formatter_class", argparse.ArgumentDefaultsHelpFormatter)
+        kwargs.setdefault("formatter_class", _DefaultsFormatter)
         super().__init__(*args, **kwargs)
 
     def error(self, message):
@@ -45,6 +56,17 @@ def _int_at_least(lo: int, what: str):
 
 
 positive_int = _int_at_least(1, "a positive integer")
+
+
+def positive_float(text: str) -> float:
+    """argparse type: a number > 0, else a one-line error naming the allowed range."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number of seconds (allowed > 0), got {text!r}") from None
+    if not value > 0 or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"must be a number of seconds (allowed > 0), got {text!r}")
+    return value
 seed_type = _int_at_least(0, "an integer")
 
 
@@ -54,6 +76,8 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--out", type=Path, help="output netCDF file (default: NAME.nc)")
     ap.add_argument("--workers", type=positive_int, help="run on a local dask cluster of N worker processes")
     ap.add_argument("--scheduler", help="submit to an existing dask scheduler, e.g. tcp://host:8786")
+    ap.add_argument("--connect-timeout", type=positive_float, default=CONNECT_TIMEOUT, metavar="SECONDS",
+                    help="how long to wait for --scheduler")
     ap.add_argument("--resume", action="store_true", help="finish an interrupted run from OUT.parts/")
     ap.add_argument("--seed", type=seed_type, help="override the config's seed")
     ap.add_argument("--save-trajectories", action="store_true", help="store whole trajectories")
@@ -91,7 +115,8 @@ def run(args: argparse.Namespace, *, prog: str = "hom sweep", argv=None) -> int:
         out = args.out or Path(f"{args.preset or Path(args.config).stem}.nc")
         command = f"{prog} " + " ".join(argv if argv is not None else sys.argv[1:])
         run_sweep(cfg, out, workers=args.workers, scheduler=args.scheduler, resume=args.resume,
-                  progress=not args.quiet, threads=args.threads, command=command)
+                  progress=not args.quiet, threads=args.threads, command=command,
+                  connect_timeout=args.connect_timeout)
     except HomError as exc:
         sys.stderr.write(f"{prog}: error: {exc}\n")
         return 2

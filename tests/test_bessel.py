@@ -42,13 +42,25 @@ def test_j1_over_x_is_regular_at_zero_and_j1_is_odd():
     assert j0[3] == j0[4]
 
 
+#: A float literal of the generated file (wp.float64(...) arguments and constants).
+_NUMBER = r"-?\d+\.\d*(?:e[-+]?\d+)?"
+
+
 def test_generated_kernel_file_equals_its_generator_output():
-    """kernels/bessel.py is what tools/gen_bessel.py writes (no hand edits, no stale fit)."""
+    """kernels/bessel.py is what tools/gen_bessel.py writes (no hand edits, no stale fit): the
+    same text with every number masked, and the numbers within 2e-15 of a fresh fit. (numpy's
+    BLAS picks other kernels on other CPUs, and the least-squares fit moves in the last bits.)"""
     import importlib.util
+    import re
     from pathlib import Path
 
     root = Path(__file__).resolve().parents[1]
     spec = importlib.util.spec_from_file_location("gen_bessel", root / "tools" / "gen_bessel.py")
     gen = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(gen)
-    assert gen.render() == (root / "kernels" / "bessel.py").read_text()
+    fresh, shipped = gen.render(), (root / "kernels" / "bessel.py").read_text()
+    assert re.sub(_NUMBER, "N", fresh) == re.sub(_NUMBER, "N", shipped)
+    a = np.array([float(v) for v in re.findall(_NUMBER, fresh)])
+    b = np.array([float(v) for v in re.findall(_NUMBER, shipped)])
+    assert a.size == b.size > 70
+    np.testing.assert_allclose(b, a, rtol=0, atol=2e-15)

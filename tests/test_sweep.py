@@ -462,16 +462,19 @@ def test_storage_failure_is_one_line_and_keeps_finished_parts(tmp_path, monkeypa
         assert open_sweep(out).outcome.shape == (1, 2, 2)
 
 
-def test_batched_launches_equal_chunk_by_chunk(tiny_run, tmp_path):
-    """Chunks of one point batched into one launch (as on a GPU) give the same dataset."""
+def test_batched_launches_equal_chunk_by_chunk(tmp_path):
+    """Chunks of one point batched into one launch (as on a GPU) give the same dataset as one
+    launch per chunk."""
     from hom.runner import launch_groups
     from hom.plan import plan_chunks
 
-    cfg = load_preset("tiny").with_overrides(run={"launch_trajectories": 1000})
-    groups = launch_groups(cfg, plan_chunks(cfg))
+    batched_cfg = load_preset("tiny").with_overrides(run={"launch_trajectories": 1000})
+    single_cfg = load_preset("tiny").with_overrides(run={"launch_trajectories": 1})
+    groups = launch_groups(batched_cfg, plan_chunks(batched_cfg))
     assert len(groups) == 1 and len(groups[0]) == 4
-    batched = open_sweep(sweep.run_sweep(cfg, tmp_path / "batched.nc", progress=False))
-    single = open_sweep(tiny_run)
+    assert [len(g) for g in launch_groups(single_cfg, plan_chunks(single_cfg))] == [1, 1, 1, 1]
+    batched = open_sweep(sweep.run_sweep(batched_cfg, tmp_path / "batched.nc", progress=False, threads=1))
+    single = open_sweep(sweep.run_sweep(single_cfg, tmp_path / "single.nc", progress=False, threads=1))
     for name in single.data_vars:
         np.testing.assert_array_equal(batched[name].values, single[name].values)
 

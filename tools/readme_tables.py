@@ -97,7 +97,7 @@ def beyond():
 
 def splitter():
     with_ = analysis.open_sweep(DATA / "splitter.nc")
-    without = analysis.open_sweep(DATA / "paper.nc").sel(point=[2])
+    without = analysis.open_sweep(DATA / "paper.nc").isel(point=[2])
     print("| run | dip τ (λ_F) | depth | visibility | width (λ_F) | filled by |")
     print("|---|---|---|---|---|---|")
     for label, ds in (("without splitter", without), ("with splitter", with_)):
