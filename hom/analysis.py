@@ -10,11 +10,12 @@ import numpy as np
 import xarray as xr
 
 from hom.classify import Outcome
+from hom.dips import BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED, bootstrap_dips, curve_dips, find_dips
 from hom.launch import TAU_MAX
 from hom.errors import DatasetError
 from hom.store import config_of, open_sweep
 
-__all__ = ["open_sweep", "config_of", "probabilities", "find_dips", "dip_table", "classes_seen", "representatives",
+__all__ = ["open_sweep", "config_of", "probabilities", "find_dips", "dip_table", "dip_line", "classes_seen", "representatives",
            "compare_sweeps", "summary_text", "comoving_offsets", "unbinding_grid", "wilson_interval"]
 
 CLASSES = [o.label for o in Outcome]
@@ -82,84 +83,6 @@ MARKER_THRESHOLD = 0.2
 TAU_MAX_PAPER = TAU_MAX  # the paper's tau range [lambda_F] (hom.launch)
 
 
-def _crossing(t0, p0, t1, p1, level):
-    """tau where the straight line from (t0, p0) to (t1, p1) meets ``level``."""
-    if p1 == p0:
-        return 0.5 * (t0 + t1)
-    return t0 + (level - p0) * (t1 - t0) / (p1 - p0)
-
-
-def find_dips(tau, p_unc, *, error=None, min_depth: float = 0.1, n_sigma: float = 2.0, class_probs=None):
-    """Dips of an uncorrelated-probability curve.
-
-    Args:
-        tau: path differences [lambda_F], shape [n].
-        p_unc: P(uncorrelated | tau), shape [n]; error: its standard errors [n] (optional).
-        min_depth, n_sigma: a dip is at least min_depth deep and n_sigma errors below P_max.
-        class_probs: {class: P(class | tau) [n]}, to name the classes that fill each dip.
-    Returns:
-        A list of dicts, one per dip: tau, p_min, p_max, depth, visibility, width, tau_left,
-        tau_right [lambda_F], open, classes.
-
-    The reference level is P_max = max P. A dip is a maximal run of tau points with
-    P <= P_max - threshold, threshold = max(min_depth, n_sigma * error at the maximum). For each:
-    the tau of its minimum, depth P_max - P_min, visibility (P_max - P_min) / P_max, the full
-    width at half depth (crossings interpolated linearly; ``open`` if a side runs off the grid),
-    and, with ``class_probs`` {class: array}, the classes that fill it (mean share of the missing
-    probability over the dip, largest first, those above 20 %).
-    """
-    tau = np.asarray(tau, dtype=float)
-    p = np.asarray(p_unc, dtype=float)
-    k_max = int(np.nanargmax(p))
-    p_max = float(p[k_max])
-    threshold = min_depth
-    if error is not None:
-        threshold = max(threshold, n_sigma * float(np.asarray(error)[k_max]))
-    below = p <= p_max - threshold
-    dips = []
-    k = 0
-    while k < len(p):
-        if not below[k]:
-            k += 1
-            continue
-        start = k
-        while k < len(p) and below[k]:
-            k += 1
-        stop = k  # run is [start, stop)
-        run = np.arange(start, stop)
-        k_min = int(run[np.argmin(p[run])])
-        p_min = float(p[k_min])
-        half = p_max - 0.5 * (p_max - p_min)
-        left = k_min
-        while left > 0 and p[left - 1] < half:
-            left -= 1
-        right = k_min
-        while right < len(p) - 1 and p[right + 1] < half:
-            right += 1
-        open_left = left == 0 and p[0] < half
-        open_right = right == len(p) - 1 and p[-1] < half
-        t_left = tau[0] if open_left else _crossing(tau[left - 1], p[left - 1], tau[left], p[left], half)
-        t_right = tau[-1] if open_right else _crossing(tau[right], p[right], tau[right + 1], p[right + 1], half)
-        dip = {
-            "tau": float(tau[k_min]),
-            "p_min": p_min,
-            "p_max": p_max,
-            "depth": p_max - p_min,
-            "visibility": (p_max - p_min) / p_max if p_max > 0 else np.nan,
-            "width": float(t_right - t_left),
-            "tau_left": float(t_left),
-            "tau_right": float(t_right),
-            "open": bool(open_left or open_right),
-            "classes": [],
-        }
-        if class_probs:
-            missing = np.maximum(p_max - p[run], 1e-12)
-            shares = {c: float(np.mean(np.asarray(v)[run] / missing)) for c, v in class_probs.items()}
-            dip["classes"] = [c for c, s in sorted(shares.items(), key=lambda kv: -kv[1]) if s > 0.2]
-        dips.append(dip)
-    return dips
-
-
 def _blocks(ds: xr.Dataset):
     """(selection, labels) for every point (and angle, on an angle axis) of a sweep."""
     for k in range(ds.sizes["point"]):
@@ -171,18 +94,22 @@ def _blocks(ds: xr.Dataset):
             yield {"point": k}, {"point": name}
 
 
-def dip_table(ds: xr.Dataset, **kwargs) -> list[dict]:
-    """:func:`find_dips` for every point (and angle) of a sweep; rows carry the point name (and
-    the angle [degree])."""
-    prob = probabilities(ds)
+def dip_table(ds: xr.Dataset, *, resamples: int = BOOTSTRAP_RESAMPLES, seed: int = BOOTSTRAP_SEED,
+              **kwargs) -> list[dict]:
+    """The dips of every point (and angle) of a sweep with their bootstrap errors
+    (:func:`hom.dips.bootstrap_dips`; ``resamples=0``: no errors). Rows carry the point name (and
+    the angle [degree]); a block without a dip gives one row of depth 0."""
     rows = []
-    bound = [c for c in CLASSES if c not in ("uncorrelated", "unresolved")]
+    codes_of = {o.label: o.value for o in Outcome}
+    dims = [d for d in ("point", "angle", "tau", "realisation") if d in ds.outcome.dims]
+    codes = ds.outcome.transpose(*dims).values
     for sel, labels in _blocks(ds):
-        pr = prob.isel(sel)
-        p_unc = pr.probability.sel(outcome_class="uncorrelated").values
-        err = pr.error.sel(outcome_class="uncorrelated").values
-        cls = {c: pr.probability.sel(outcome_class=c).values for c in bound}
-        dips = find_dips(ds.tau.values, p_unc, error=err, class_probs=cls, **kwargs)
+        block = codes[sel["point"], sel["angle"]] if "angle" in sel else codes[sel["point"]]
+        if resamples:
+            dips = bootstrap_dips(block, ds.tau.values, CLASSES, codes_of=codes_of, resamples=resamples, seed=seed,
+                                  **kwargs)
+        else:
+            dips = curve_dips(block, ds.tau.values, CLASSES, codes_of=codes_of, **kwargs)
         if not dips:
             rows.append({**labels, "tau": np.nan, "depth": 0.0, "visibility": 0.0, "width": np.nan,
                          "classes": [], "open": False})
@@ -320,6 +247,23 @@ def _point_header(ds: xr.Dataset, k: int) -> str:
     return f"point {ds.point_name.values[k]}  ({', '.join(bits)}; {n} realisations per tau)"
 
 
+def _pm(d: dict, key: str, fmt: str = ".2f") -> str:
+    err = d.get(f"{key}_error")
+    return f"{d[key]:{fmt}}" + (f" ± {err:{fmt}}" if err is not None and np.isfinite(err) else "")
+
+
+def dip_line(d: dict) -> str:
+    """One dip as printed by ``hom summary``: each number with its 1-sigma bootstrap error."""
+    width = "open" if d["open"] else _pm(d, "width")
+    errors = d.get("share_errors", {})
+    shares = d.get("shares", {})
+    filled = ", ".join(f"{c} {shares[c]:.2f}" + (f" ± {errors[c]:.2f}" if np.isfinite(errors.get(c, np.nan)) else "")
+                       for c in d["classes"]) or "-"
+    found = f" (found in {100 * d['found']:.0f} % of resamples)" if "found" in d else ""
+    return (f"dip at tau {_pm(d, 'tau')}: depth {_pm(d, 'depth')}, width {width}, visibility "
+            f"{_pm(d, 'visibility')}, filled by {filled}{found}")
+
+
 def summary_text(ds: xr.Dataset) -> str:
     """Per point: a row per tau [lambda_F] with the percentage of each class that occurs there,
     then the dips (tau, depth, width, visibility, classes). What a sweep prints at its end."""
@@ -341,9 +285,7 @@ def summary_text(ds: xr.Dataset) -> str:
         if not found:
             lines.append("  dips: none")
         for d in found:
-            width_txt = "open" if d["open"] else f"{d['width']:.2f}"
-            lines.append(f"  dip at tau {d['tau']:.2f}: depth {d['depth']:.2f}, width {width_txt}, "
-                         f"visibility {d['visibility']:.2f}, filled by {', '.join(d['classes']) or '-'}")
+            lines.append("  " + dip_line(d))
     return "\n".join(lines)
 
 

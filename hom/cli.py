@@ -12,17 +12,25 @@ import sys
 from pathlib import Path
 
 from hom import animate, bench, sweep
-from hom.errors import HomError
+from hom.errors import ConfigError, HomError
 
 # the dataset commands import the analysis stack (xarray) when they run: `hom sweep` starts
 # stepping without it (hom.runner loads it beside the kernels)
 
 
 def _summary(args) -> int:
-    from hom.analysis import summary_text
+    from hom.analysis import dip_table, summary_text
+    from hom.dips import write_dips
     from hom.store import open_sweep
 
-    print(summary_text(open_sweep(args.dataset)))
+    ds = open_sweep(args.dataset)
+    print(summary_text(ds))
+    if args.dips:
+        if args.dips.suffix not in (".nc", ".csv"):
+            raise ConfigError(f"--dips {str(args.dips)!r}: allowed endings .nc (netCDF) or .csv")
+        write_dips(dip_table(ds), args.dips, attrs={"source": Path(args.dataset).name,
+                                                     "history": f"hom summary {args.dataset} --dips {args.dips}"})
+        print(f"wrote {args.dips}")
     return 0
 
 
@@ -54,6 +62,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("summary", help="print a dataset's class table and dips",
                        description="Print the class probabilities and dips of a hom sweep dataset.")
     p.add_argument("dataset", help="a netCDF file written by hom sweep")
+    p.add_argument("--dips", type=Path, default=None, help="also write the dips table here (.nc or .csv)")
     animate.add_arguments(sub.add_parser("animate", help="rerun one run and write a GIF/MP4 over the wave",
                                          description=animate.DESCRIPTION))
     bench.add_arguments(sub.add_parser("bench", help="time the engine and the numpy reference",
