@@ -1,9 +1,13 @@
 import numpy as np
+from pathlib import Path
 import pytest
 import xarray as xr
 
 from hom.analysis import classes_seen, find_dips, probabilities, wilson_interval
 from hom.classify import Outcome, flag_attrs
+
+
+DATA = Path(__file__).resolve().parents[1] / "data"
 
 
 def test_wilson_interval_known_values():
@@ -36,7 +40,8 @@ def test_dip_at_the_edge_is_open_and_noise_is_no_dip():
     tau = np.linspace(0, 2, 21)
     p = np.where(tau < 0.5, 0.4, 0.95)
     d = find_dips(tau, p)
-    assert len(d) == 1 and d[0]["open"] and d[0]["tau"] == 0.0
+    # a flat floor from 0 to 0.4: the dip sits at the centre of its bottom
+    assert len(d) == 1 and d[0]["open"] and d[0]["tau"] == pytest.approx(0.2)
     flat = 0.9 + 0.02 * np.sin(7 * tau)
     assert find_dips(tau, flat) == []
 
@@ -59,7 +64,13 @@ def test_probabilities_and_marker_rule():
     ds = _synthetic_sweep(codes)
     p = probabilities(ds)
     assert float(p.probability.sel(outcome_class="orbit_small")[0, 2]) == pytest.approx(0.3)
-    assert float(p.error.sel(outcome_class="orbit_small")[0, 2]) == pytest.approx(np.sqrt(0.3 * 0.7 / 10))
+    # the error is the Wilson half-width: sqrt(p (1 - p) / n + 1 / (4 n^2)) / (1 + 1 / n) at z = 1
+    assert float(p.error.sel(outcome_class="orbit_small")[0, 2]) == pytest.approx(
+        np.sqrt(0.3 * 0.7 / 10 + 1 / 400) / 1.1)
+    # none of 10 in a class: 1 / (2 (n + 1)), not 0
+    assert float(p.error.sel(outcome_class="orbit_large")[0, 2]) == pytest.approx(1 / 22)
+    for name in p.data_vars:  # flag attributes mark flag variables, and these are not
+        assert "flag_values" not in p[name].attrs and "flag_meanings" not in p[name].attrs
     seen = classes_seen(ds)
     assert seen["P0"]["classes"] == ["orbit_small"]
     assert seen["P0"]["families"] == ["promenading", "orbiting"]
@@ -128,3 +139,34 @@ def test_arrival_shift_keeps_the_arrival_times_equal():
     ds.attrs["config_json"] = json.dumps({"launch": {"r1": 100.0}})
     tau = arrival_shift(ds, 0) * 2 * np.pi  # [1/k_F]
     assert 100.0 / 1.0 == pytest.approx((100.0 - tau) / 1.1)
+
+
+def test_points_are_selected_by_name_in_a_shipped_dataset():
+    from hom.analysis import open_sweep
+
+    ds = open_sweep(DATA / "paper.nc")
+    p = probabilities(ds)
+    assert p.sel(point="C").probability.shape == (ds.sizes["tau"], len(p.outcome_class))
+    np.testing.assert_array_equal(p.sel(point="C").probability.values, p.isel(point=2).probability.values)
+    assert str(ds.sel(point="D").point_name.values) == "D"
+
+
+def test_submodules_are_reachable_from_import_hom():
+    import subprocess
+    import sys
+
+    code = "import hom; print(hom.analysis.probabilities.__name__, hom.plots.__name__, hom.dips.__name__)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.split() == ["probabilities", "hom.plots", "hom.dips"]
+
+
+def test_a_flat_bottomed_dip_sits_at_the_centre_of_its_floor():
+    """F's equal-droplet promenading dip: P(uncorrelated) <= 0.4 from tau -1.27 to 1.27 and 0 at
+    most of those; its floor is symmetric about 0, so the dip is at tau 0."""
+    from hom.analysis import dip_table, open_sweep
+
+    ds = open_sweep(DATA / "distinguishability.nc")
+    rows = [r for r in dip_table(ds.sel(point=["F d2/d1=1"]), resamples=20) if r["classes"][:1] == ["promenade_symmetric"]]
+    assert len(rows) == 1
+    assert rows[0]["tau"] == pytest.approx(0.0, abs=1e-9)
+    assert rows[0]["tau_left"] < -1.27 < 1.27 < rows[0]["tau_right"]
