@@ -28,6 +28,10 @@ CLASS_STYLE = {
     "chase_straight": dict(color="tab:blue", ls="--"),
     "unresolved": dict(color="0.55", ls=":"),
 }
+#: One distinct colour per class, for figures coloured by the class that fills a dip.
+CLASS_COLOUR = {"promenade_symmetric": "tab:red", "promenade_asymmetric": "tab:orange", "promenade_circular": "tab:pink",
+                "orbit_small": "tab:green", "orbit_large": "tab:olive", "chase_circular": "tab:blue",
+                "chase_straight": "tab:cyan", "unresolved": "0.55"}
 FAMILY_MARKER = {"promenading": ("o", "tab:red"), "orbiting": ("+", "tab:green"), "chasing": ("x", "tab:blue")}
 PRETTY = {c: c.replace("_", " ") for c in CLASSES}
 
@@ -316,12 +320,12 @@ def angle_figure(ds, *, point: int = 0):
     fig, (left, right) = plt.subplots(1, 2, figsize=(9.0, 3.6))
     for r in rows:
         cls = r["classes"][0] if r["classes"] else "unresolved"
-        color = CLASS_STYLE.get(cls, CLASS_STYLE["unresolved"])["color"]
+        color = CLASS_COLOUR.get(cls, CLASS_COLOUR["unresolved"])
         left.scatter(r["angle"], r["tau"], s=200 * r["depth"], color=color, alpha=0.7, edgecolor="k", lw=0.5)
         right.plot(r["angle"], r["depth"], "o", color=color)
-    for cls, style in CLASS_STYLE.items():
+    for cls, colour in CLASS_COLOUR.items():
         if any((r["classes"] or ["unresolved"])[0] == cls for r in rows):
-            left.scatter([], [], color=style["color"], label=PRETTY[cls])
+            left.scatter([], [], color=colour, label=PRETTY[cls])
     left.set_xlabel("angle between the paths (degrees)")
     left.set_ylabel("dip position τ (λ_F)")
     left.set_title(f"point {name}: dips (area ~ depth, colour: main class)", fontsize=9)
