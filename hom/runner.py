@@ -20,7 +20,7 @@ from hom.classify import classify
 from hom.config import SweepConfig, resolve
 from hom.device import default_threads, device_summary, init_warp
 from hom.engine import run_batch
-from hom.errors import ConfigError
+from hom.errors import HomError, ConfigError
 from hom.numerics import CPU_LAUNCH_TRAJECTORIES, GPU_LAUNCH_TRAJECTORIES
 from hom.params import DropletParams
 from hom.plan import (Chunk, chunk_launch, early_stop_notes, phase_signs, plan_chunks, point_params, record_marks,
@@ -206,8 +206,7 @@ def _run_embedded(config_json, groups, save, *, threads: int):
     # the kernels were compiled in the main thread already (_run_locked), before any worker thread
     if threads == 1 or len(groups) < threads:
         for group in groups:
-            for c, r in zip(group, run_chunks(config_json, group, threads)):
-                save(c, r)
+            _save_group(group, run_chunks(config_json, group, threads), save)
         return
     with ThreadPoolExecutor(max_workers=threads) as pool:
         queue = iter(groups)
@@ -221,8 +220,7 @@ def _run_embedded(config_json, groups, save, *, threads: int):
                 finished, _ = wait(running, return_when=FIRST_COMPLETED)
                 for fut in finished:
                     group = running.pop(fut)
-                    for c, r in zip(group, fut.result()):
-                        save(c, r)
+                    _save_group(group, fut.result(), save)
                     nxt = next(queue, None)
                     if nxt is not None:
                         running[pool.submit(run_chunks, config_json, nxt, 1)] = nxt
@@ -230,11 +228,25 @@ def _run_embedded(config_json, groups, save, *, threads: int):
             # keep what the other threads finish: wait for the launches in flight (no new ones)
             for fut in list(running):
                 try:
-                    for c, r in zip(running[fut], fut.result()):
-                        save(c, r)
+                    _save_group(running[fut], fut.result(), save)
                 except BaseException:
                     pass
             raise
+
+
+def _save_group(group, results, save):
+    """Store every finished chunk of a launch, even when storing one is interrupted (Ctrl-C):
+    the interruption is raised again once the others are kept."""
+    stopped = None
+    for c, r in zip(group, results):
+        try:
+            save(c, r)
+        except BaseException as exc:  # noqa: BLE001  (KeyboardInterrupt included)
+            if isinstance(exc, HomError) or stopped is not None:
+                raise
+            stopped = exc
+    if stopped is not None:
+        raise stopped
 
 
 class _WarpInit:

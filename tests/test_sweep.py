@@ -94,8 +94,9 @@ def test_same_result_for_any_thread_count_and_chunking(tiny_run, tmp_path):
 
 def test_interrupt_then_resume_equals_uninterrupted(tiny_run, tmp_path):
     out = tmp_path / "resume.nc"
+    one_chunk_launches = load_preset("tiny").with_overrides(run={"launch_trajectories": 1})
     with pytest.raises(KeyboardInterrupt):
-        sweep.run_sweep(load_preset("tiny"), out, progress=False, threads=1, on_chunk_saved=_stop_after(2))
+        sweep.run_sweep(one_chunk_launches, out, progress=False, threads=1, on_chunk_saved=_stop_after(2))
     parts = Path(str(out) + ".parts")
     assert len(list(parts.glob("*.npz"))) == 2 and not out.exists()
     with pytest.raises(sweep.ConfigError, match="--resume"):
@@ -267,7 +268,10 @@ def test_paper_presets_have_beta_at_least_3():
 def test_classifier_on_bound_states_found_by_the_engine():
     """Point C: the classes at these two tau were produced by the code itself (data/paper.nc,
     commit 3191c61: small orbits near tau = 0.95 lambda_F, large orbits near 2.2); what is
-    checked against independent numbers is their size, the paper's d ~ 0.8 and 1.8 lambda_F."""
+    checked against independent numbers is their size, the paper's d ~ 0.8 and 1.8 lambda_F.
+    The tolerance, 0.1 lambda_F: the paper gives both to two figures (+-0.05), and an orbit's
+    mean separation over the classifier's window moves by a few per cent with its radial
+    oscillation."""
     from hom.classify import Outcome
 
     cfg = load_preset("quick").with_overrides(tau={"values": [0.9549, 2.2282]}, run={"realisations": 3},
@@ -275,11 +279,11 @@ def test_classifier_on_bound_states_found_by_the_engine():
     large = sweep.run_chunk(cfg.to_json(), sweep.Chunk(0, 1, 0, 3))
     assert set(large["outcome"].tolist()) == {Outcome.ORBIT_LARGE}
     assert np.all(large["settled"])
-    np.testing.assert_allclose(large["mean_separation"] / (2 * np.pi), 1.76, atol=0.05)
+    np.testing.assert_allclose(large["mean_separation"] / (2 * np.pi), 1.8, atol=0.1)
     small = sweep.run_chunk(cfg.to_json(), sweep.Chunk(0, 0, 0, 3))
     orbits = small["outcome"] == Outcome.ORBIT_SMALL
     assert orbits.any()
-    np.testing.assert_allclose(small["mean_separation"][orbits] / (2 * np.pi), 0.8, atol=0.05)
+    np.testing.assert_allclose(small["mean_separation"][orbits] / (2 * np.pi), 0.8, atol=0.1)
 
 
 PAPER_DISTANCES = {  # the paper's bound-state distances [lambda_F] (its section on trajectories)
@@ -307,7 +311,9 @@ def test_shipped_paper_dataset_reruns_and_has_the_papers_distances(label):
     point, tau, realisation = cases[label]
     r = sweep.run_chunk(cfg.to_json(), sweep.Chunk(point, tau, realisation, realisation + 1))
     assert Outcome(r["outcome"][0]).label == label
-    assert r["mean_separation"][0] == pytest.approx(float(ds.mean_separation[point, tau, realisation]), rel=1e-9)
+    # a settled bound state is an attractor: its mean separation agrees to far better than this
+    # on any CPU, while its last bits need not (another vector width reorders the sums)
+    assert r["mean_separation"][0] == pytest.approx(float(ds.mean_separation[point, tau, realisation]), rel=1e-4)
     d = r["mean_separation"][0] / (2 * np.pi)
     if PAPER_DISTANCES[label]:
         assert min(abs(d - p) for p in PAPER_DISTANCES[label]) < 0.25, d
