@@ -56,6 +56,7 @@ def _params_for(name: str, data: dict) -> dict:
         "calibration": {"DATASET": data["calibration"], "FINE": data["calibration"]},
         "distinguishability": {"DATASET": data["distinguishability"], "OUT_OF_PHASE": data["out_of_phase"],
                                "LETTERS": ["C"]},
+        "dip_map": {"DATASET": data["paper"], "DIPS_OUT": data["paper"].replace(".nc", "_dips.csv")},
         "beyond": {"IN_PHASE": data["paper"], "OUT_OF_PHASE": data["out_of_phase"], "ANGLES": data["angles"],
                    "GIF": None},
     }[name]
@@ -77,7 +78,7 @@ def test_notebook_runs_on_small_data(path, small_data):
 
 def test_every_notebook_has_a_test():
     assert {p.stem for p in NOTEBOOKS} == {"dips", "trajectories", "parameter_space", "beam_splitter", "calibration",
-                                           "beyond", "distinguishability"}
+                                           "beyond", "distinguishability", "dip_map"}
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])

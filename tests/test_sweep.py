@@ -337,7 +337,8 @@ def test_every_units_attribute_parses_as_udunits(tiny_run):
 def test_truncated_part_is_recomputed_on_resume(tiny_run, tmp_path, capsys):
     out = tmp_path / "heal.nc"
     with pytest.raises(KeyboardInterrupt):
-        sweep.run_sweep(load_preset("tiny"), out, progress=False, threads=1, on_chunk_saved=_stop_after(3))
+        sweep.run_sweep(load_preset("tiny").with_overrides(run={"launch_trajectories": 1}), out, progress=False,
+                        threads=1, on_chunk_saved=_stop_after(3))
     parts = sorted(Path(str(out) + ".parts").glob("*.npz"))
     assert len(parts) == 3
     data = parts[1].read_bytes()

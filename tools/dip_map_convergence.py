@@ -1,0 +1,62 @@
+"""Numerics across the dip map: the map's corners (smallest and largest diameter at the smallest
+and largest beta of each drag) rerun with the same seeds at dt = 1/32 and tol = 1e-6, against
+data/dip_map.nc. Writes data/dip_map_corners_fine.nc and prints, per corner, the largest
+|P_fine - P_map| over tau and class in units of its error (the two Wilson half-widths added in
+quadrature); exits 1 if any exceeds 2.
+
+    python tools/dip_map_convergence.py [--map data/dip_map.nc] [--out data/dip_map_corners_fine.nc]
+"""
+
+import argparse
+import copy
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from hom import sweep
+from hom.analysis import open_sweep, probabilities
+from hom.config import load_preset, resolve
+
+ROOT = Path(__file__).resolve().parents[1]
+FINE = {"dt": 1.0 / 32.0, "tol": 1e-6}
+
+
+def corner_names(raw) -> list[str]:
+    """Per drag: the smallest and largest diameter at the smallest and largest beta."""
+    grid = [p for p in raw["points"] if p["name"].startswith("C=")]
+    names = []
+    for drag in sorted({p["drag"] for p in grid}):
+        mine = [p for p in grid if p["drag"] == drag]
+        for d in (min(p["diameter_mm"] for p in mine), max(p["diameter_mm"] for p in mine)):
+            on = sorted((p for p in mine if p["diameter_mm"] == d), key=lambda p: p["gamma_ratio"])
+            names += [on[0]["name"], on[-1]["name"]]
+    return names
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--map", type=Path, default=ROOT / "data" / "dip_map.nc")
+    ap.add_argument("--out", type=Path, default=ROOT / "data" / "dip_map_corners_fine.nc")
+    args = ap.parse_args(argv)
+    raw = copy.deepcopy(load_preset("dip_map").data["raw"])
+    names = corner_names(raw)
+    raw["points"] = [p for p in raw["points"] if p["name"] in names]
+    raw["title"] = "hom: the dip map's corners at dt = 1/32, tol = 1e-6"
+    raw["run"].update(FINE)
+    fine = open_sweep(sweep.run_sweep(resolve(raw), args.out, resume=True, progress=True))
+    coarse = open_sweep(args.map).sel(point=names)
+    pf, pc = probabilities(fine), probabilities(coarse)
+    sigma = np.sqrt(pf.error ** 2 + pc.error ** 2)
+    ratio = (np.abs(pf.probability - pc.probability) / sigma).max(("tau", "outcome_class"))
+    print("| corner | beta | V | largest abs(dP) / sigma | outcomes that differ |")
+    print("|---|---|---|---|---|")
+    for name in names:
+        differ = int((fine.outcome.sel(point=name).values != coarse.outcome.sel(point=name).values).sum())
+        print(f"| {name} | {float(coarse.beta.sel(point=name)):.2f} | {float(coarse.speed.sel(point=name)):.2f} | "
+              f"{float(ratio.sel(point=name)):.2f} | {differ} of {coarse.outcome.sel(point=name).size} |")
+    return 1 if float(ratio.max()) > 2.0 else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
