@@ -17,62 +17,16 @@ from hom import variables
 from hom.device import default_threads, init_warp
 from hom.errors import ParameterError
 from hom.kernels import status as status_codes
-from hom.kernels import lanes, walker
-from hom.numerics import (BESSEL_TABLE_SPACING, DEFAULT_BESSEL, DEFAULT_DT, DEFAULT_HISTORY, DEFAULT_TIERS,
-                          DEFAULT_TOL, SPEED_LIMIT_FACTOR, Numerics, bessel_cubics, record_schedule)
+from hom.kernels import walker
+from hom.numerics import (DEFAULT_BESSEL, DEFAULT_DT, DEFAULT_HISTORY, DEFAULT_TIERS, DEFAULT_TOL,
+                          SPEED_LIMIT_FACTOR, Numerics, record_schedule)
 from hom.params import DropletParams, ModelParams
-from hom.quadrature import HistoryPlan
+from hom.history import EXP_TABLE_SIZE, coupling, quadrature_struct  # noqa: F401  (public via hom.engine)
 
 if TYPE_CHECKING:  # imported where used: a sweep steps without it (hom.store.load_writer)
     import xarray as xr
 
 __all__ = ["Ensemble", "Numerics", "run_batch", "simulate", "trajectories_dataset", "quadrature_struct"]
-
-def coupling(params: ModelParams | DropletParams, phase=None, n_drop: int = 2):
-    """(coupling [receiver, source], source_weight [source]) of the kernels' HistoryQuadrature:
-    phase_i phase_j beta_ij / beta_ii and phase_j beta_0j / beta_00 (exactly +-1 for equal
-    droplets). phase: bounce sign of each droplet [droplet] (+1 in phase, -1 out of phase)."""
-    signs = np.ones(n_drop) if phase is None else np.asarray(phase, dtype=np.float64)
-    if signs.shape != (n_drop,) or not np.all(np.abs(signs) == 1.0):
-        raise ParameterError(f"phase must be +1 or -1 for each of the {n_drop} droplets, got {phase!r}")
-    beta = np.array(params.per_droplet(n_drop).beta, dtype=np.float64)
-    ratio = beta / np.diag(beta)[:, None]
-    return signs[:, None] * signs[None, :] * ratio, signs * (beta[0] / beta[0, 0])
-
-
-#: exp(-n / EXP_PER_UNIT) for n up to EXP_PER_UNIT x the cut of kernels/lanes.exp_neg4, and one more.
-EXP_TABLE_SIZE = int(lanes.EXP_PER_UNIT * lanes.EXP_CUT) + 1
-
-
-def quadrature_struct(plan: HistoryPlan, numerics: Numerics, params: ModelParams | DropletParams, device: str,
-                      phase=None, n_drop: int = 2):
-    """The kernels' :class:`hom.kernels.walker.HistoryQuadrature` for a plan, on ``device``.
-
-    phase: bounce sign of each droplet [droplet] (+1 in phase, -1 out of phase; default all +1).
-    """
-    q = walker.HistoryQuadrature()
-    count, lag, weight = plan.residue_terms(lanes=lanes.LANES)
-    q.period, q.width = plan.period, lag.shape[1] // lanes.LANES
-    q.blocks = wp.array(count // lanes.LANES, dtype=int, device=device)
-    q.weight = wp.array(weight.reshape(-1, lanes.LANES), dtype=wp.vec4d, device=device)
-    q.damp = wp.array((float(params.alpha_hat) * plan.inv_zeps[lag]).reshape(-1, lanes.LANES), dtype=wp.vec4d, device=device)
-    q.lag = wp.array(lag.reshape(-1, lanes.LANES), dtype=wp.vec4i, device=device)
-    q.dt = float(numerics.dt)
-    q.exp_table = wp.array(np.exp(-np.arange(EXP_TABLE_SIZE) / lanes.EXP_PER_UNIT), dtype=wp.float64, device=device)
-    if numerics.bessel == "table":
-        cubics = bessel_cubics()
-        q.bessel = wp.array(cubics, dtype=lanes.vec8d, device=device)
-        q.inv_delta = 1.0 / BESSEL_TABLE_SPACING
-        q.x_table = len(cubics) * BESSEL_TABLE_SPACING
-    else:
-        q.bessel = wp.zeros(1, dtype=lanes.vec8d, device=device)
-        q.inv_delta = 0.0
-        q.x_table = 0.0  # every argument goes to the exact functions
-    matrix, weight = coupling(params, phase, n_drop)
-    q.coupling = wp.array(matrix, dtype=wp.float64, device=device)
-    q.source_weight = wp.array(weight, dtype=wp.float64, device=device)
-    return q
-
 
 class Ensemble:
     """A batch of independent trajectories of n droplets on one Warp device (the solver state).
@@ -88,6 +42,10 @@ class Ensemble:
         split_halfwidth: half width [1/k_F] of the splitter's strip (0: no splitter).
         phase: bounce sign of each droplet [droplet] (+1 in phase, the default; -1 half a
             Faraday period later).
+        noise: eps [(1/k_F)^2 / (T_F M_e)], a number or one per trajectory: the diffusion
+            coefficient of the stochastic forcing eta, <eta_a(t) eta_b(t')> = 2 eps delta_ab
+            delta(t - t') for each droplet and component (docs/model.md section 5.6; 0: none).
+        noise_key: [trajectory] integer key of each trajectory's random numbers (with noise).
 
     Step with :meth:`advance`; read with :meth:`state`, :meth:`force` and :meth:`wavefield`.
     """
@@ -103,6 +61,8 @@ class Ensemble:
         split_flip: np.ndarray | None = None,
         split_halfwidth: float = 0.0,
         phase=None,
+        noise=0.0,
+        noise_key: np.ndarray | None = None,
     ):
         init_warp(device)
         positions = np.ascontiguousarray(positions, dtype=np.float64)
@@ -135,6 +95,14 @@ class Ensemble:
         self.split_flip = wp.array(np.asarray(flips, dtype=np.int32), dtype=int, device=dev)
         self.split_done = wp.zeros((n_traj, n_drop), dtype=int, device=dev)
         self.split_halfwidth = float(split_halfwidth)
+        eps = np.broadcast_to(np.asarray(noise, dtype=np.float64), (n_traj,))
+        if not np.all(np.isfinite(eps) & (eps >= 0.0)):
+            raise ParameterError(f"noise = {noise!r} is out of range; allowed >= 0")
+        if np.any(eps > 0) and noise_key is None:
+            raise ParameterError("noise > 0 needs noise_key: one integer key per trajectory")
+        keys = np.zeros(n_traj, dtype=np.int32) if noise_key is None else np.asarray(noise_key, dtype=np.int32)
+        self.noise_key = wp.array(keys, dtype=int, device=dev)
+        self.noise_sigma = wp.array(np.sqrt(2.0 * eps * numerics.dt), dtype=wp.float64, device=dev)
         self.phase = None if phase is None else np.asarray(phase, dtype=np.float64)
         self._quadrature = quadrature_struct(self.plan, numerics, params, dev, phase=self.phase, n_drop=n_drop)
         speed = params.speed if params.walks else 1.0
@@ -162,6 +130,7 @@ class Ensemble:
                     self.pos, self.vel, self.hist, self.force0, self.pos_pred, self.vel_pred,
                     self.status, self.split_flip, self.split_done, self.step, n_steps,
                     self._kappa, self._beta, self._quadrature, self.speed_limit, self.split_halfwidth,
+                    self.noise_key, self.noise_sigma,
                 ],
                 device=self.device,
                 record_cmd=True,
@@ -222,9 +191,10 @@ class Ensemble:
 
 
 def _run_shard(params, positions, velocities, numerics, device, marks, split_flip, split_halfwidth, early_stop,
-               phase):
+               phase, noise, noise_key):
     ens = Ensemble(params, positions, velocities, numerics=numerics, device=device,
-                   split_flip=split_flip, split_halfwidth=split_halfwidth, phase=phase)
+                   split_flip=split_flip, split_halfwidth=split_halfwidth, phase=phase, noise=noise,
+                   noise_key=noise_key)
     n_traj = positions.shape[0]
     n_rec = len(marks)
     pos_rec = np.empty((n_traj, positions.shape[1], n_rec, 2))
@@ -246,7 +216,8 @@ def _run_shard(params, positions, velocities, numerics, device, marks, split_fli
         pos, vel, status = ens.state()
         if step in checks:
             split_done = ens.split_done.numpy() if split_halfwidth > 0.0 else None
-            new = (decided_step < 0) & (status == 0) & watch.check(step * numerics.dt, pos, vel, split_done)
+            new = (decided_step < 0) & (status == 0) & (noise == 0) & watch.check(step * numerics.dt, pos, vel,
+                                                                                  split_done)
             if np.any(new):
                 decided_step[new] = step
                 status[new] = status_codes.DECIDED
@@ -278,13 +249,16 @@ def run_batch(
     early_stop: bool = False,
     return_decided: bool = False,
     phase=None,
+    noise=0.0,
+    noise_key: np.ndarray | None = None,
 ):
     """Integrate a batch; return positions, velocities [trajectory, droplet, record, 2], status
     (and, with ``return_decided``, decided_at [trajectory] in T_F M_e, NaN if never stopped).
 
     With ``early_stop`` a pair that can no longer rebind (:class:`hom.early_stop.StopWatch`) stops
     stepping; its records after that continue it as two straight free walkers. Where the bound
-    does not cover the parameters (:func:`hom.early_stop.covers`) nothing stops. On the CPU the batch is split
+    does not cover the parameters (:func:`hom.early_stop.covers`), and for noisy trajectories
+    (the bound does not cover noise), nothing stops. noise, noise_key: as :class:`Ensemble`. On the CPU the batch is split
     into ``threads`` contiguous shards stepped concurrently (Warp releases the GIL during a CPU
     launch). Shards share nothing, so the result is bit-identical for any thread count.
     """
@@ -300,11 +274,13 @@ def run_batch(
     threads = min(threads, n_traj)
     bounds = np.linspace(0, n_traj, threads + 1).astype(int)
     flips = np.zeros(positions.shape[:2], dtype=np.int32) if split_flip is None else np.asarray(split_flip)
+    eps = np.broadcast_to(np.asarray(noise, dtype=np.float64), (n_traj,))
+    keys = np.zeros(n_traj, dtype=np.int32) if noise_key is None else np.asarray(noise_key)
 
     def shard(k):
         a, b = bounds[k], bounds[k + 1]
         return _run_shard(params, positions[a:b], np.asarray(velocities)[a:b], numerics, device,
-                          marks, flips[a:b], split_halfwidth, early_stop, phase)
+                          marks, flips[a:b], split_halfwidth, early_stop, phase, eps[a:b], keys[a:b])
 
     if threads == 1:
         parts = [shard(0)]

@@ -50,9 +50,13 @@ class ReferenceWalkers:
 
     kappa: a number, or one per droplet; beta: a number, or a matrix [receiver i, source j]
     (beta_ij: droplet j's wave on droplet i; unequal droplets, docs/model.md section 1.1).
+    noise: eps of the stochastic forcing (docs/model.md section 5.6) with ``draws`` [step, traj,
+    droplet, 2] the N(0, 1) numbers of each step: the stochastic Heun scheme, the same kick
+    sqrt(2 eps dt) N / kappa in the predictor and the corrector.
     """
 
-    def __init__(self, kappa, beta, alpha_hat, memory, positions, velocities, *, dt, window):
+    def __init__(self, kappa, beta, alpha_hat, memory, positions, velocities, *, dt, window, noise=0.0,
+                 draws=None):
         kappa = np.asarray(kappa, dtype=float)
         self.kappa = kappa[None, :, None] if kappa.ndim == 1 else kappa
         self.beta = np.asarray(beta, dtype=float)
@@ -67,6 +71,9 @@ class ReferenceWalkers:
         # past[l - 1] = positions at lag l (straight line at the initial velocity)
         lags = np.arange(1, self.n_lags)[:, None, None, None]
         self.past = self.r[None] - self.v[None] * lags * dt  # [lag-1, traj, droplet, 2]
+        self.sigma = math.sqrt(2.0 * noise * dt)
+        self.draws = draws
+        self.n = 0
 
     def force(self, r_eval, past, sign=None):
         """F [traj, droplet, 2] on each droplet at r_eval, lags 1.. from ``past``; ``sign``
@@ -88,15 +95,17 @@ class ReferenceWalkers:
 
     def step(self):
         dt, k = self.dt, self.kappa
+        kick = 0.0 if self.draws is None else self.sigma * self.draws[self.n] / k
         f0 = self.force(self.r, self.past)
         a0 = (f0 - self.v) / k
-        rp, vp = self.r + dt * self.v, self.v + dt * a0
+        rp, vp = self.r + dt * self.v, self.v + dt * a0 + kick
         past = np.concatenate([self.r[None], self.past[:-1]])
         f1 = self.force(rp, past)
         a1 = (f1 - vp) / k
         self.r = self.r + 0.5 * dt * (self.v + vp)
-        self.v = self.v + 0.5 * dt * (a0 + a1)
+        self.v = self.v + 0.5 * dt * (a0 + a1) + kick
         self.past = past
+        self.n += 1
 
     def run(self, n_steps):
         for _ in range(n_steps):

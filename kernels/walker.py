@@ -244,6 +244,26 @@ def fill_straight_history(
     hist[b, j, k] = pos[b, j] - vel[b, j] * (wp.float64(float(lag)) * dt)
 
 
+@wp.func
+def noise_kick(key: int, step: int, droplet: int, n_drop: int) -> wp.vec2d:
+    """Two independent N(0, 1) numbers for (trajectory key, step since t = 0, droplet): Warp's
+    counter-based generator, so a draw depends on nothing but its key and counter."""
+    state = wp.rand_init(key, step * n_drop + droplet)
+    gx = wp.randn(state)
+    gy = wp.randn(state)
+    return wp.vec2d(wp.float64(gx), wp.float64(gy))
+
+
+@wp.kernel
+def noise_draws(keys: wp.array(dtype=int), n_steps: int, n_drop: int, out: wp.array4d(dtype=wp.float64)):
+    """The N(0, 1) numbers of :func:`noise_kick`, out [trajectory, step, droplet, 2] (for the
+    numpy reference)."""
+    b, n, i = wp.tid()
+    g = noise_kick(keys[b], n, i, n_drop)
+    out[b, n, i, 0] = g[0]
+    out[b, n, i, 1] = g[1]
+
+
 @wp.kernel
 def advance_heun(
     pos: wp.array2d(dtype=wp.vec2d),
@@ -262,6 +282,8 @@ def advance_heun(
     q: HistoryQuadrature,
     speed_limit: wp.float64,
     split_halfwidth: wp.float64,
+    noise_key: wp.array(dtype=int),
+    noise_sigma: wp.array(dtype=wp.float64),
 ):
     """Advance trajectory b by n_steps modified-Euler (Heun) steps from absolute step step0.
 
@@ -270,7 +292,10 @@ def advance_heun(
     at (r_n, t_n), corrector with F at the predicted (r*, t_n + dt), both with the full
     history. A trajectory whose speed exceeds speed_limit or turns NaN is marked
     STATUS_DIVERGED and frozen; the others are unaffected. If split_halfwidth > 0 the ad hoc
-    beam splitter acts once per droplet on entering |x| < it.
+    beam splitter acts once per droplet on entering |x| < it. With noise_sigma[b] =
+    sqrt(2 eps dt) > 0 each step adds the same velocity kick noise_sigma N(0, 1) / kappa_i per
+    component to the predictor and the corrector (the stochastic Heun scheme for additive
+    noise), drawn by :func:`noise_kick` from (noise_key[b], step, droplet).
     """
     b = wp.tid()
     if status[b] != STATUS_OK:
@@ -287,7 +312,10 @@ def advance_heun(
             acc = (f - vel[b, i]) * (wp.float64(1.0) / kappa[i])
             force0[b, i] = acc
             pos_pred[b, i] = pos[b, i] + dt * vel[b, i]
-            vel_pred[b, i] = vel[b, i] + dt * acc
+            v_pred = vel[b, i] + dt * acc
+            if noise_sigma[b] > wp.float64(0.0):
+                v_pred = v_pred + noise_kick(noise_key[b], n - cap, i, n_drop) * (noise_sigma[b] / kappa[i])
+            vel_pred[b, i] = v_pred
         for i in range(n_drop):
             hist[b, i, (n + 1) % cap] = pos_pred[b, i]  # lag 0 of the corrector (overwritten next step)
         bad = int(0)
@@ -295,6 +323,8 @@ def advance_heun(
             f = beta[i] * history_force(b, i, pos_pred[b, i], hist, n + 1, q)
             acc = (f - vel_pred[b, i]) * (wp.float64(1.0) / kappa[i])
             v_new = vel[b, i] + half_dt * (force0[b, i] + acc)
+            if noise_sigma[b] > wp.float64(0.0):
+                v_new = v_new + noise_kick(noise_key[b], n - cap, i, n_drop) * (noise_sigma[b] / kappa[i])
             pos[b, i] = pos[b, i] + half_dt * (vel[b, i] + vel_pred[b, i])
             vel[b, i] = v_new
             speed = wp.length(v_new)

@@ -1,0 +1,64 @@
+"""The stochastic forcing (docs/model.md section 5.6) against independent truth: the Ornstein-
+Uhlenbeck closed form for a droplet with no wave, and the plain-numpy reference fed the same
+random numbers for a noisy pair."""
+
+import math
+
+import numpy as np
+import pytest
+import warp as wp
+
+from hom.engine import Ensemble, Numerics, simulate
+from hom.kernels import walker
+from hom.launch import nominal_launch
+from hom.params import ModelParams
+from hom.reference import ReferenceWalkers
+
+
+def _draws(keys, n_steps, n_drop):
+    out = wp.zeros((len(keys), n_steps, n_drop, 2), dtype=wp.float64)
+    wp.launch(walker.noise_draws, dim=(len(keys), n_steps, n_drop),
+              inputs=[wp.array(np.asarray(keys, np.int32), dtype=int), n_steps, n_drop, out])
+    return out.numpy()
+
+
+def test_a_droplet_without_a_wave_diffuses_as_ornstein_uhlenbeck():
+    """kappa r'' + r' = eta from rest: <x^2> = 2 eps [t - kappa (1 - e^(-t/kappa))]
+    - eps kappa (1 - e^(-t/kappa))^2 per component, and <v^2> -> eps / kappa."""
+    kappa, eps, t, n = 0.5, 0.1, 5.0, 3000
+    p = ModelParams(kappa=kappa, beta=1e-12, alpha_hat=0.0, memory=10.0)
+    ens = Ensemble(p, np.zeros((n, 1, 2)), np.zeros((n, 1, 2)), numerics=Numerics(dt=1 / 32), noise=eps,
+                   noise_key=np.arange(n) * 7919 + 3)
+    ens.advance(int(t * 32))
+    pos, vel, _ = ens.state()
+    decay = 1.0 - math.exp(-t / kappa)
+    msd = 2 * eps * (t - kappa * decay) - eps * kappa * decay ** 2
+    x2 = pos[:, 0, :].ravel() ** 2
+    assert x2.mean() == pytest.approx(msd, abs=4 * x2.std() / math.sqrt(x2.size))
+    v2 = vel[:, 0, :].ravel() ** 2
+    assert v2.mean() == pytest.approx(eps / kappa * (1 - math.exp(-2 * t / kappa)), abs=4 * v2.std() / math.sqrt(v2.size))
+
+
+def test_noise_draws_are_standard_normal_and_independent():
+    g = _draws(np.arange(200), 50, 2).reshape(-1, 2)
+    assert abs(g.mean()) < 0.02 and abs(g.std() - 1.0) < 0.02
+    assert abs(np.corrcoef(g[:, 0], g[:, 1])[0, 1]) < 0.03
+    assert not np.array_equal(_draws([1], 5, 2), _draws([2], 5, 2))
+    np.testing.assert_array_equal(_draws([5, 6], 7, 2)[1], _draws([6], 7, 2)[0])  # a draw is its key's alone
+
+
+def test_noisy_pair_matches_the_numpy_reference_fed_the_same_numbers():
+    p = ModelParams(kappa=0.9, beta=3.4, alpha_hat=0.0017, memory=6.07)
+    pos, vel = nominal_launch(1.0, p.speed, r1=8.0)
+    pos, vel = pos[None], vel[None]
+    dt, window, steps, eps, key = 1 / 32, 10.0, 320, 0.02, 12345
+    ref = ReferenceWalkers(p.kappa, p.beta, p.alpha_hat, p.memory, pos, vel, dt=dt, window=window, noise=eps,
+                           draws=_draws([key], steps, 2).transpose(1, 0, 2, 3))
+    r, v = ref.run(steps)
+    ens = Ensemble(p, pos, vel, numerics=Numerics(dt=dt, history=window, tiers="brute", bessel="exact"), noise=eps,
+                   noise_key=np.array([key]))
+    ens.advance(steps)
+    r_hom, v_hom, _ = ens.state()
+    assert np.max(np.abs(r_hom - r)) <= 1e-8 and np.max(np.abs(v_hom - v)) <= 1e-8
+    quiet = simulate(p, pos, vel, t_end=10.0, dt=dt, history=window, tiers="brute", bessel="exact")
+    assert np.max(np.abs(quiet.x.isel(time=-1).values - r_hom[..., 0])) > 1e-3  # the noise mattered
