@@ -83,15 +83,21 @@ MARKER_THRESHOLD = 0.2
 TAU_MAX_PAPER = TAU_MAX  # the paper's tau range [lambda_F] (hom.launch)
 
 
+#: The dimensions a sweep may have between point and tau, in their order.
+SCAN_DIMS = ("angle", "noise")
+
+
 def _blocks(ds: xr.Dataset):
-    """(selection, labels) for every point (and angle, on an angle axis) of a sweep."""
+    """(selection, labels) for every point (and angle, noise on such axes) of a sweep."""
+    import itertools
+
+    scans = [d for d in SCAN_DIMS if d in ds.dims]
     for k in range(ds.sizes["point"]):
         name = str(ds.point_name.values[k])
-        if "angle" in ds.dims:
-            for g in range(ds.sizes["angle"]):
-                yield {"point": k, "angle": g}, {"point": name, "angle": float(ds.angle.values[g])}
-        else:
-            yield {"point": k}, {"point": name}
+        for index in itertools.product(*(range(ds.sizes[d]) for d in scans)):
+            sel = {"point": k, **dict(zip(scans, index))}
+            labels = {"point": name, **{d: float(ds[d].values[i]) for d, i in zip(scans, index)}}
+            yield sel, labels
 
 
 def dip_table(ds: xr.Dataset, *, resamples: int = BOOTSTRAP_RESAMPLES, seed: int = BOOTSTRAP_SEED,
@@ -101,10 +107,10 @@ def dip_table(ds: xr.Dataset, *, resamples: int = BOOTSTRAP_RESAMPLES, seed: int
     the angle [degree]); a block without a dip gives one row of depth 0."""
     rows = []
     codes_of = {o.label: o.value for o in Outcome}
-    dims = [d for d in ("point", "angle", "tau", "realisation") if d in ds.outcome.dims]
+    dims = [d for d in ("point", *SCAN_DIMS, "tau", "realisation") if d in ds.outcome.dims]
     codes = ds.outcome.transpose(*dims).values
     for sel, labels in _blocks(ds):
-        block = codes[sel["point"], sel["angle"]] if "angle" in sel else codes[sel["point"]]
+        block = codes[tuple(sel[d] for d in dims[:-2])]
         if resamples:
             dips = bootstrap_dips(block, ds.tau.values, CLASSES, codes_of=codes_of, resamples=resamples, seed=seed,
                                   **kwargs)
@@ -169,7 +175,7 @@ def compare_sweeps(a: xr.Dataset, b: xr.Dataset) -> dict:
     def worst(r):
         return float(r.max()) if np.isfinite(r).any() else 0.0
 
-    dims = [d for d in ("point", "angle", "tau", "realisation") if d in a.outcome.dims]
+    dims = [d for d in ("point", *SCAN_DIMS, "tau", "realisation") if d in a.outcome.dims]
     oa = a.outcome.transpose(*dims).values
     ob = b.outcome.transpose(*dims).values
     differ = oa != ob
@@ -178,8 +184,7 @@ def compare_sweeps(a: xr.Dataset, b: xr.Dataset) -> dict:
     for index in zip(*np.nonzero(differ)):
         at = dict(zip(dims, index))
         row = {"point": str(a.point_name.values[at["point"]])}
-        if "angle" in at:
-            row["angle"] = float(a.angle.values[at["angle"]])
+        row.update({d: float(a[d].values[at[d]]) for d in SCAN_DIMS if d in at})
         row.update(tau=float(a.tau.values[at["tau"]]), realisation=int(a.realisation.values[at["realisation"]]),
                    a=names.get(int(oa[index]), "?"), b=names.get(int(ob[index]), "?"))
         listed.append(row)
@@ -275,7 +280,8 @@ def summary_text(ds: xr.Dataset) -> str:
         pk = prob.probability.isel(sel)
         present = [c for c in CLASSES if float(pk.sel(outcome_class=c).max()) > 0]
         widths = [max(6, len(c)) for c in present]
-        header = _point_header(ds, k) + (f", angle {labels['angle']:g} degrees" if "angle" in labels else "")
+        header = (_point_header(ds, k) + (f", angle {labels['angle']:g} degrees" if "angle" in labels else "")
+                  + (f", noise {labels['noise']:g}" if "noise" in labels else ""))
         lines += ["", header,
                   "  tau/lambda_F " + " ".join(f"{c:>{w}}" for c, w in zip(present, widths)) + "   (% of runs)"]
         for t in range(ds.sizes["tau"]):

@@ -7,12 +7,13 @@ LAMBDA_F = 2.0 * math.pi
 
 #: Model units (docs/model.md section 1). UDUNITS has no k_F or T_F, so a model quantity has
 #: units "1" and names its scale in ``long_name`` and in the attribute ``model_unit``.
-LENGTH, TIME, SPEED, WAVELENGTH = "length", "time", "speed", "wavelength"
+LENGTH, TIME, SPEED, WAVELENGTH, DIFFUSIVITY = "length", "time", "speed", "wavelength", "diffusivity"
 MODEL_UNITS = {
     LENGTH: "1/k_F",
     TIME: "T_F M_e",
     SPEED: "1/(k_F T_F M_e)",
     WAVELENGTH: "lambda_F",
+    DIFFUSIVITY: "(1/k_F)^2/(T_F M_e)",
 }
 
 

@@ -168,6 +168,16 @@ class SweepConfig:
         return [float(v) for v in value] if isinstance(value, list) else None
 
     @property
+    def noises(self) -> list[float] | None:
+        """Noise strengths eps of a noise axis, or None when run.noise is one number."""
+        value = self.data["run"]["noise"]
+        return [float(v) for v in value] if isinstance(value, list) else None
+
+    def noise_values(self) -> list[float]:
+        """Every noise strength of the sweep (one, without a noise axis)."""
+        return self.noises if self.noises is not None else [float(self.data["run"]["noise"])]
+
+    @property
     def taus(self) -> np.ndarray:
         """Path differences [lambda_F]."""
         return np.asarray(self.data["tau"]["resolved"], dtype=float)
@@ -272,6 +282,8 @@ def resolve(raw: dict) -> SweepConfig:
     _require_distinct("tau", tau["resolved"], "lambda_F")
     if isinstance(data["launch"]["angle_deg"], list):
         _require_distinct("launch.angle_deg", data["launch"]["angle_deg"], "degree")
+    if isinstance(data["run"]["noise"], list):
+        _require_distinct("run.noise", data["run"]["noise"], "(1/k_F)^2/(T_F M_e)")
     run, launch, cls, out = data["run"], data["launch"], data["classify"], data["output"]
     if not (run["device"] == "cpu" or run["device"].startswith("cuda")):
         raise ConfigError(f"run.device = {run['device']!r} is not allowed; allowed: cpu, cuda:N")

@@ -170,6 +170,9 @@ def dips_dataset(rows: list[dict], *, attrs: dict | None = None):
     if any("angle" in r for r in rows):
         data["angle"] = ("dip", np.array([r.get("angle", np.nan) for r in rows]),
                          {"units": "degree", "long_name": "crossing angle"})
+    if any("noise" in r for r in rows):
+        data["noise"] = ("dip", np.array([r.get("noise", np.nan) for r in rows]),
+                         {"units": "1", "long_name": "noise strength eps [(1/k_F)^2/(T_F M_e)]"})
     for key, (units, long_name) in _FLOAT_COLUMNS.items():
         data[key] = ("dip", np.array([float(r.get(key, np.nan)) for r in rows]), {"units": units, "long_name": long_name})
         if key in MEASURES:

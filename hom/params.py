@@ -212,6 +212,11 @@ class Bath:
         """nu_eff = 1 / (2 T_d k_F^2) [m^2/s]."""
         return 1.0 / (2.0 * self.decay_time * self.k_faraday**2)
 
+    def diffusivity_mm2_per_s(self, eps: float, memory: float) -> float:
+        """A model diffusion coefficient eps [(1/k_F)^2 / (T_F M_e)] in mm^2/s at memory M_e:
+        eps / (k_F^2 T_F M_e) (docs/model.md section 5.6)."""
+        return 1e6 * eps / (self.k_faraday**2 * self.faraday_period * memory)
+
 
 @dataclass(frozen=True)
 class BathPoint:

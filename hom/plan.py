@@ -23,19 +23,21 @@ from hom.params import DropletParams, ModelParams
 
 @dataclass(frozen=True)
 class Chunk:
-    """One point, one tau (and one angle of an angle axis; -1 without one), realisations
-    start..stop-1."""
+    """One point, one tau (and one angle of an angle axis, one noise of a noise axis; -1 without
+    one), realisations start..stop-1."""
 
     point: int
     tau: int
     start: int
     stop: int
     angle: int = -1
+    noise: int = -1
 
     @property
     def key(self) -> str:
         angle = f"-a{self.angle:03d}" if self.angle >= 0 else ""
-        return f"p{self.point:03d}{angle}-t{self.tau:04d}-r{self.start:07d}-{self.stop:07d}"
+        noise = f"-n{self.noise:03d}" if self.noise >= 0 else ""
+        return f"p{self.point:03d}{angle}{noise}-t{self.tau:04d}-r{self.start:07d}-{self.stop:07d}"
 
     @property
     def size(self) -> int:
@@ -54,9 +56,39 @@ def plan_chunks(cfg: SweepConfig) -> list[Chunk]:
     n_real = cfg.section("run")["realisations"]
     size = cfg.section("output")["chunk_size"]
     angles = range(len(cfg.angles)) if cfg.angles else [-1]
-    return [Chunk(p, t, a, min(a + size, n_real), angle=g)
-            for p in range(len(cfg.points)) for g in angles for t in range(len(cfg.taus))
+    noises = range(len(cfg.noises)) if cfg.noises else [-1]
+    return [Chunk(p, t, a, min(a + size, n_real), angle=g, noise=e)
+            for p in range(len(cfg.points)) for g in angles for e in noises for t in range(len(cfg.taus))
             for a in range(0, n_real, size)]
+
+
+def scan_axes(cfg: SweepConfig) -> list[tuple[str, list[float]]]:
+    """The dataset dimensions between point and tau: ("angle", degrees) and ("noise", eps), each
+    only where the config gives a list."""
+    return [(name, values) for name, values in (("angle", cfg.angles), ("noise", cfg.noises)) if values]
+
+
+def chunk_noise(cfg: SweepConfig, chunk: Chunk) -> float:
+    """The noise strength eps of a chunk; on a noise axis the chunk must name its index."""
+    if cfg.noises is None:
+        return float(cfg.section("run")["noise"])
+    if not 0 <= chunk.noise < len(cfg.noises):
+        raise ParameterError(f"noise index {chunk.noise} is out of range for this sweep's noise axis; "
+                             f"allowed [0, {len(cfg.noises) - 1}]")
+    return cfg.noises[chunk.noise]
+
+
+#: Stream of the counter-based generator that keys each realisation's noise.
+NOISE_STREAM = 2
+
+
+def noise_keys(cfg: SweepConfig, chunk: Chunk) -> np.ndarray:
+    """One int32 key per realisation of a chunk, from (seed, global realisation index): the
+    noise a realisation sees is the same in any chunk, batch, thread or worker."""
+    seed = int(cfg.data["seed"])
+    keys = [np.random.SeedSequence([seed, int(g), NOISE_STREAM]).generate_state(1, dtype=np.uint32)[0]
+            for g in range(chunk.start, chunk.stop)]
+    return np.asarray(keys, dtype=np.uint32).view(np.int32)
 
 
 def chunk_angle(cfg: SweepConfig, chunk: Chunk) -> float:
@@ -93,11 +125,17 @@ def run_numerics(cfg: SweepConfig) -> Numerics:
 
 
 def early_stop_notes(cfg: SweepConfig) -> list[str]:
-    """One line naming the points where the early stop's bound does not hold (it is off there)."""
+    """One line naming the points where the early stop's bound does not hold (it is off there),
+    and one for noisy runs (the bound does not cover noise)."""
     if not cfg.section("run")["early_stop"]:
         return []
+    notes = []
     off = [f"{p['name']} ({why})" for k, p in enumerate(cfg.points) if (why := covers(point_params(cfg, k)))]
-    return [f"early stop off at {len(off)} point(s), where its bound does not hold: " + "; ".join(off)] if off else []
+    if off:
+        notes.append(f"early stop off at {len(off)} point(s), where its bound does not hold: " + "; ".join(off))
+    if any(e > 0 for e in cfg.noise_values()):
+        notes.append("early stop off for the runs with noise > 0: its bound does not cover noise")
+    return notes
 
 
 def _rng(seed: int, index: int, stream: int) -> np.random.Generator:

@@ -18,8 +18,8 @@ from hom.config import SweepConfig, resolve
 from hom.engine import Ensemble
 from hom.errors import ParameterError
 from hom.params import DropletParams
-from hom.plan import (Chunk, chunk_launch, phase_signs, point_params, record_marks, run_numerics,
-                      splitter_halfwidth)
+from hom.plan import (Chunk, chunk_launch, chunk_noise, noise_keys, phase_signs, point_params, record_marks,
+                      run_numerics, splitter_halfwidth)
 from hom.runner import run_chunk, step_chunks
 from hom.store import config_of
 
@@ -30,7 +30,16 @@ def chunk_ensemble(cfg: SweepConfig, chunk: Chunk):
     pos, vel, flips = chunk_launch(cfg, chunk)
     return Ensemble(point_params(cfg, chunk.point), pos, vel, numerics=run_numerics(cfg),
                     device=cfg.section("run")["device"], phase=phase_signs(cfg), split_flip=flips,
-                    split_halfwidth=splitter_halfwidth(cfg))
+                    split_halfwidth=splitter_halfwidth(cfg), noise=chunk_noise(cfg, chunk),
+                    noise_key=noise_keys(cfg, chunk))
+
+
+def _one_noise(ds: xr.Dataset) -> xr.Dataset:
+    """Reruns take (point[, angle], tau, realisation) indices: a noise axis is not among them."""
+    if "noise" in ds.dims:
+        raise ParameterError("reruns of a dataset with a noise axis are not supported; run the noise value "
+                             "wanted as a sweep of its own (run.noise = that number)")
+    return ds
 
 
 def resimulate(ds: xr.Dataset, point: int, tau: int, realisation: int, *, every: float = 0.5,
@@ -46,6 +55,7 @@ def resimulate(ds: xr.Dataset, point: int, tau: int, realisation: int, *, every:
     exactly. With ``full`` the whole chunk result of :func:`hom.runner.run_chunk` is returned
     instead (trajectory_position and _velocity [1, droplet, time, 2], outcome, ...) with "times".
     """
+    _one_noise(ds)
     cfg = resolve(config_of(ds)["raw"]).with_overrides(output={"save_trajectories": True, "trajectory_every": every})
     r = run_chunk(cfg.to_json(), Chunk(point, tau, realisation, realisation + 1, angle=angle))
     times = np.array(record_marks(cfg)[2]) * cfg.section("run")["dt"]
@@ -66,6 +76,7 @@ def wavefield_at(ds: xr.Dataset, point: int, tau: int, realisation: int, *, time
         x, y: 1-D grids [n] in 1/k_F centred on the pair's midpoint; h [n, n] (y, x), the wave in
         the model's units; the droplet positions [droplet, 2] in 1/k_F.
     """
+    _one_noise(ds)
     cfg = resolve(config_of(ds)["raw"])
     ens = chunk_ensemble(cfg, Chunk(point, tau, realisation, realisation + 1, angle=angle))
     ens.advance(int(round(time / cfg.section("run")["dt"])))
@@ -92,6 +103,7 @@ class Frames:
 def find_run(ds, *, point: str, tau: float, realisation: int, angle: float | None = None):
     """Indices (point, tau, realisation, angle or -1) of a run named by point label, tau
     [lambda_F] (the nearest on the grid), realisation index and, on an angle axis, angle [degree]."""
+    _one_noise(ds)
     names = [str(n) for n in ds.point_name.values]
     if point not in names:
         raise ParameterError(f"--point {point!r} is not in this dataset; allowed: {', '.join(names)}")
@@ -115,6 +127,7 @@ def record_frames(ds, point: int, tau: int, realisation: int, *, angle: int = -1
     """Rerun one realisation and sample the wave around the pair every ``every`` time units from
     ``start``. The view is centred on the pair's midpoint and wide enough to hold both droplets
     with ``margin`` [1/k_F] to spare."""
+    _one_noise(ds)
     cfg = resolve(config_of(ds)["raw"])
     run = cfg.section("run")
     dt = run["dt"]
@@ -149,6 +162,7 @@ def classifier_windows(ds: xr.Dataset, cases):
     realisation) on an angle axis) without the early stop and return the classifier's window:
     pos, vel [n, droplet, time, 2] and the sample step [T_F M_e]. The runs of one point are
     stepped in one batch (every trajectory is independent of its batch, so each is the sweep's)."""
+    _one_noise(ds)
     cfg = resolve(config_of(ds)["raw"])
     run = cfg.section("run")
     _, window, _ = record_marks(cfg)
@@ -190,6 +204,7 @@ def explain_report(ds: xr.Dataset, *, point: str | None = None) -> dict:
     deviation and lead over the separation) and how the symmetric / asymmetric split moves when
     hom.classify.STRAIGHT_COM_FRACTION is halved and doubled. Works on angle axes too.
     """
+    _one_noise(ds)
     names = [str(n) for n in ds.point_name.values]
     if point is not None and point not in names:
         raise ParameterError(f"--point {point!r} is not in this dataset; allowed: {', '.join(names)}")

@@ -23,8 +23,8 @@ from hom.engine import run_batch
 from hom.errors import HomError, ConfigError
 from hom.numerics import CPU_LAUNCH_TRAJECTORIES, GPU_LAUNCH_TRAJECTORIES
 from hom.params import DropletParams
-from hom.plan import (Chunk, chunk_launch, early_stop_notes, phase_signs, plan_chunks, point_params, record_marks,
-                      run_numerics, splitter_halfwidth)
+from hom.plan import (Chunk, chunk_launch, chunk_noise, early_stop_notes, noise_keys, phase_signs, plan_chunks,
+                      point_params, record_marks, run_numerics, splitter_halfwidth)
 from hom.store import OutputLock, PartStore, assemble, git_commit, load_writer, write_netcdf
 
 
@@ -37,9 +37,12 @@ def step_chunks(cfg: SweepConfig, chunks: list[Chunk], marks: list[int], *, earl
     run = cfg.section("run")
     launches = [chunk_launch(cfg, c) for c in chunks]
     pos0, vel0, flips = (np.concatenate([launch[k] for launch in launches]) for k in range(3))
+    noise = np.concatenate([np.full(c.size, chunk_noise(cfg, c)) for c in chunks])
+    keys = np.concatenate([noise_keys(cfg, c) for c in chunks])
     return run_batch(point_params(cfg, chunks[0].point), pos0, vel0, t_end=run["t_end"], numerics=run_numerics(cfg),
                      marks=marks, device=run["device"], threads=threads, split_flip=flips, early_stop=early_stop,
-                     return_decided=True, phase=phase_signs(cfg), split_halfwidth=splitter_halfwidth(cfg))
+                     return_decided=True, phase=phase_signs(cfg), split_halfwidth=splitter_halfwidth(cfg),
+                     noise=noise, noise_key=keys)
 
 
 def run_chunks(config_json: str, chunks: list[Chunk], threads: int | None = None) -> list[dict]:

@@ -70,6 +70,9 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "launch_trajectories": Key(int, 0, "", "[0, 10000000]", "trajectories per kernel launch, whole chunks of one "
                                    f"point batched (0: up to {numerics.CPU_LAUNCH_TRAJECTORIES} on the CPU, "
                                    f"{numerics.GPU_LAUNCH_TRAJECTORIES} on a GPU)", 0, 10_000_000),
+        "noise": Key((int, float, list), 0.0, "(1/k_F)^2/(T_F M_e)", "[0, 100], or a list of such",
+                     "noise strength eps of the stochastic forcing (docs/model.md section 5.6); a list adds a "
+                     "dataset dimension noise", 0.0, 100.0),
         "early_stop": Key(bool, True, "", "true, false", "stop pairs that can no longer rebind "
                           "(docs/model.md section 5.3; outcomes unchanged)"),
     },

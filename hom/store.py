@@ -26,7 +26,7 @@ from hom import __version__, variables
 from hom.classify import Outcome
 from hom.config import SweepConfig
 from hom.errors import ConfigError, DatasetError, StorageError
-from hom.plan import Chunk, record_marks
+from hom.plan import Chunk, record_marks, scan_axes
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -194,14 +194,14 @@ def git_commit() -> str:
 
 def assemble(cfg: SweepConfig, parts: PartStore, chunks: list[Chunk], *, command: str = "",
              commit: str | None = None) -> xr.Dataset:
-    """Gather every chunk into one Dataset with dims (point[, angle], tau, realisation[, droplet,
+    """Gather every chunk into one Dataset with dims (point[, angle][, noise], tau, realisation[, droplet,
     time]) and the attributes of :mod:`hom.variables`; ``commit``: the code's git commit when
     the sweep started."""
     import xarray as xr
 
     n_p, n_t, n_r = len(cfg.points), len(cfg.taus), cfg.section("run")["realisations"]
-    angles = cfg.angles
-    shape = (n_p, len(angles), n_t, n_r) if angles else (n_p, n_t, n_r)
+    axes = scan_axes(cfg)
+    shape = (n_p, *(len(values) for _, values in axes), n_t, n_r)
     per_run = {"outcome": np.full(shape, -1, dtype=np.int8), "settled": np.zeros(shape, dtype=np.int8),
                "status": np.zeros(shape, dtype=np.int8), "decided_at": np.full(shape, np.nan),
                **{k: np.full(shape, np.nan) for k in ("mean_separation", "min_separation", "max_separation")}}
@@ -213,10 +213,10 @@ def assemble(cfg: SweepConfig, parts: PartStore, chunks: list[Chunk], *, command
                       for k in ("trajectory_position", "trajectory_velocity")})
     for c in chunks:
         r = parts.load(c)
-        sl = (c.point, c.angle, c.tau, slice(c.start, c.stop)) if angles else (c.point, c.tau, slice(c.start, c.stop))
+        sl = (c.point, *(getattr(c, name) for name, _ in axes), c.tau, slice(c.start, c.stop))
         for k, array in (per_run | final).items():
             array[sl] = r[k]
-    dims = ("point", "angle", "tau", "realisation") if angles else ("point", "tau", "realisation")
+    dims = ("point", *(name for name, _ in axes), "tau", "realisation")
     ddims = dims + ("droplet",)
     data_vars = {k: (dims, v, variables.attrs(k)) for k, v in per_run.items()}
     for prefix, key in (("", "final_position"), ("v", "final_velocity")):
@@ -231,8 +231,8 @@ def assemble(cfg: SweepConfig, parts: PartStore, chunks: list[Chunk], *, command
         "realisation": ("realisation", np.arange(n_r), variables.attrs("realisation")),
         "droplet": ("droplet", np.arange(2), variables.attrs("droplet")),
     }
-    if angles:
-        coords["angle"] = ("angle", np.array(angles, dtype=float), variables.attrs("angle"))
+    for name, values in axes:
+        coords[name] = (name, np.array(values, dtype=float), variables.attrs(name))
     for k in variables.POINT_VARIABLES:
         coords[k] = ("point", np.array([p[k] for p in cfg.points], dtype=float), variables.attrs(k))
     for k in variables.DROPLET_VARIABLES:
@@ -266,7 +266,7 @@ def provenance(cfg: SweepConfig, *, command: str = "", commit: str | None = None
         "phase": cfg.section("launch")["phase"],
         "angle_deg": (" ".join(f"{a:g}" for a in angles) if angles else f"{cfg.section('launch')['angle_deg']:g}"),
         "config_json": cfg.to_json(),
-    }
+    } | ({"noise": " ".join(f"{e:g}" for e in cfg.noise_values())} if cfg.noises or cfg.noise_values()[0] else {})
 
 
 def load_writer() -> None:

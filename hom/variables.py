@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hom.cf import LENGTH, MODEL_UNITS, SPEED, TIME, WAVELENGTH, model_attrs
+from hom.cf import DIFFUSIVITY, LENGTH, MODEL_UNITS, SPEED, TIME, WAVELENGTH, model_attrs
 from hom.classify import flag_attrs
 from hom.kernels import status
 
@@ -63,6 +63,7 @@ COORDINATES: dict[str, Var] = {
     "alpha_model": Var("spatial damping model", units=""),
     "tau": Var("path difference r1 - r2", WAVELENGTH),
     "angle": Var("angle between the two droplets' paths", "degree"),
+    "noise": Var("noise strength eps (diffusion coefficient of the stochastic forcing)", DIFFUSIVITY),
     "realisation": Var("global realisation index"),
     "droplet": Var("droplet index"),
     "trajectory": Var("trajectory index"),
