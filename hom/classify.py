@@ -27,6 +27,10 @@ Decision rules (thresholds are the named constants below, in model units, lambda
    between the halves by more than SETTLE_DRIFT of the mean separation. The mid-range of a
    steady oscillation is the same in both halves (each half spans at least one period), where
    its mean is not.
+4. With noise (``noisy``), mirror symmetry is broken a little at every step, and a promenading
+   pair can fall on either side of the symmetric / asymmetric thresholds in the two halves. A
+   pair promenading in both halves and the whole window (and not drifting) is then settled with
+   the whole window's label instead of unresolved. Without noise rule 3 stands.
 """
 
 from __future__ import annotations
@@ -213,7 +217,8 @@ def explain(pos, vel, *, sample_dt: float, unequal: bool = False) -> list[dict]:
     return out
 
 
-def classify(pos, vel, *, sample_dt: float, status=None, unequal: bool = False) -> dict[str, np.ndarray]:
+def classify(pos, vel, *, sample_dt: float, status=None, unequal: bool = False,
+             noisy: bool = False) -> dict[str, np.ndarray]:
     """Classify pairs from late-time samples; see :func:`classify_batch` for the arrays.
 
     Trajectories are classified one at a time, so a result never depends on the batch it came
@@ -224,18 +229,20 @@ def classify(pos, vel, *, sample_dt: float, status=None, unequal: bool = False) 
     if pos.ndim != 4 or pos.shape[1] != 2 or pos.shape[-1] != 2 or pos.shape[2] < 8:
         raise ValueError(f"classify needs [trajectory, 2, time>=8, 2] samples, got {pos.shape}")
     status = np.zeros(len(pos), dtype=int) if status is None else np.asarray(status)
-    rows = [classify_batch(pos[k:k + 1], vel[k:k + 1], sample_dt=sample_dt, status=status[k:k + 1], unequal=unequal)
-            for k in range(len(pos))]
+    rows = [classify_batch(pos[k:k + 1], vel[k:k + 1], sample_dt=sample_dt, status=status[k:k + 1], unequal=unequal,
+                           noisy=noisy) for k in range(len(pos))]
     return {key: np.concatenate([r[key] for r in rows]) for key in rows[0]} if rows else {}
 
 
-def classify_batch(pos, vel, *, sample_dt: float, status=None, unequal: bool = False) -> dict[str, np.ndarray]:
+def classify_batch(pos, vel, *, sample_dt: float, status=None, unequal: bool = False,
+                   noisy: bool = False) -> dict[str, np.ndarray]:
     """Classify pairs from late-time samples.
 
     pos, vel: [trajectory, droplet = 2, time, 2], samples every sample_dt [T_F M_e] covering the
     window.
     status: optional [trajectory] integration status; non-zero (diverged) gives unresolved.
     unequal: the two droplets differ in size (the centre and lead of :func:`window_features`).
+    noisy: the runs had noise (rule 4 of this module's docstring).
     Returns outcome (int8 codes of :class:`Outcome`), mean_separation, min_separation,
     max_separation [1/k_F] over the window, and settled (bool).
     """
@@ -248,8 +255,11 @@ def classify_batch(pos, vel, *, sample_dt: float, status=None, unequal: bool = F
     parts = _window_and_halves(pos, vel, sample_dt, unequal)
     codes, first, second = (_codes(parts[name], unequal) for name in ("window", "first_half", "second_half"))
     bound = np.isin(codes, [o.value for o in BOUND])
-    settled = np.where(bound, (first == second) & (first == codes) & (parts["drift"] < SETTLE_DRIFT),
-                       codes == Outcome.UNCORRELATED)
+    steady = parts["drift"] < SETTLE_DRIFT
+    settled = np.where(bound, (first == second) & (first == codes) & steady, codes == Outcome.UNCORRELATED)
+    if noisy:
+        prom = [Outcome.PROMENADE_SYMMETRIC.value, Outcome.PROMENADE_ASYMMETRIC.value]
+        settled |= np.isin(codes, prom) & np.isin(first, prom) & np.isin(second, prom) & steady
     codes = np.where(bound & ~settled, Outcome.UNRESOLVED, codes).astype(np.int8)
     finite = np.all(np.isfinite(pos), axis=(1, 2, 3)) & np.all(np.isfinite(vel), axis=(1, 2, 3))
     bad = ~finite if status is None else (~finite | (np.asarray(status) != 0))

@@ -224,6 +224,7 @@ def explain_report(ds: xr.Dataset, *, point: str | None = None) -> dict:
     report = {"runs": int(codes.size), "unresolved": [], "tally": {}, "promenading": {}}
     cfg = resolve(config_of(ds)["raw"])
     unequal = [isinstance(point_params(cfg, k), DropletParams) for k in range(len(names))]
+    noisy = cfg.noise_values()[0] > 0
 
     def explained(cases):
         """classify.explain of the cases, each with its point's rules (equal or unequal droplets)."""
@@ -267,7 +268,7 @@ def explain_report(ds: xr.Dataset, *, point: str | None = None) -> dict:
                 for flag in (False, True):
                     sel = np.flatnonzero(flags == flag)
                     if sel.size:
-                        out[sel] = classify.classify(pos[sel], vel[sel], sample_dt=sdt, unequal=flag)["outcome"]
+                        out[sel] = classify.classify(pos[sel], vel[sel], sample_dt=sdt, unequal=flag, noisy=noisy)["outcome"]
             finally:
                 classify.STRAIGHT_COM_FRACTION = base
             sym = int((out == classify.Outcome.PROMENADE_SYMMETRIC).sum())

@@ -66,7 +66,7 @@ def run_chunks(config_json: str, chunks: list[Chunk], threads: int | None = None
         sl = slice(start, start + c.size)
         start += c.size
         result = classify(pos[sl][:, :, w], vel[sl][:, :, w], sample_dt=sample_dt, status=status[sl],
-                          unequal=unequal)
+                          unequal=unequal, noisy=chunk_noise(cfg, c) > 0)
         result.update(status=status[sl].astype(np.int8), decided_at=decided_at[sl],
                       final_position=pos[sl][:, :, -1], final_velocity=vel[sl][:, :, -1])
         if traj:

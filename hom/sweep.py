@@ -109,6 +109,7 @@ def run(args: argparse.Namespace, *, prog: str = "hom sweep", argv=None) -> int:
             print(json.dumps({k: v for k, v in cfg.data.items() if k != "raw"}, indent=2, default=str))
             n = sum(c.size for c in chunks)
             angles = f"{len(cfg.angles)} angles x " if cfg.angles else ""
+            angles += f"{len(cfg.noises)} noise strengths x " if cfg.noises else ""
             print(f"# {len(cfg.points)} point(s) x {angles}{len(cfg.taus)} tau x "
                   f"{cfg.section('run')['realisations']} realisations = {n} trajectories in {len(chunks)} chunks")
             return 0

@@ -100,9 +100,9 @@ def test_interrupt_then_resume_equals_uninterrupted(tiny_run, tmp_path):
     parts = Path(str(out) + ".parts")
     assert len(list(parts.glob("*.npz"))) == 2 and not out.exists()
     with pytest.raises(sweep.ConfigError, match="--resume"):
-        sweep.run_sweep(load_preset("tiny"), out, progress=False)
+        sweep.run_sweep(one_chunk_launches, out, progress=False)
     computed = []
-    sweep.run_sweep(load_preset("tiny"), out, resume=True, progress=False, on_chunk_saved=computed.append)
+    sweep.run_sweep(one_chunk_launches, out, resume=True, progress=False, on_chunk_saved=computed.append)
     assert len(computed) == 2  # only the missing chunks
     assert not parts.exists()
     _same_data(open_sweep(tiny_run), open_sweep(out))
@@ -343,7 +343,8 @@ def test_truncated_part_is_recomputed_on_resume(tiny_run, tmp_path, capsys):
     assert len(parts) == 3
     data = parts[1].read_bytes()
     parts[1].write_bytes(data[: len(data) // 2])  # a part cut short, as by a full disk
-    sweep.run_sweep(load_preset("tiny"), out, resume=True, progress=False)
+    sweep.run_sweep(load_preset("tiny").with_overrides(run={"launch_trajectories": 1}), out, resume=True,
+                    progress=False)
     err = capsys.readouterr().err
     assert f"part {parts[1].name} is damaged; recomputing it" in err
     _same_data(open_sweep(tiny_run), open_sweep(out))
