@@ -38,6 +38,7 @@ def small_data(tmp_path_factory):
         "angles": {**base, "launch": {**base.get("launch", {}), "angle_deg": [60.0, 90.0]}},
         "distinguishability": {**base, "points": [dict(base["points"][0], name="C d2/d1=1"),
                                                   dict(base["points"][0], name="C d2/d1=1.1", diameter_mm=[0.6, 0.66])]},
+        "noise": {**base, "run": {**base["run"], "noise": [0.0, 0.01]}},
         "parallel": {**{k: v for k, v in base.items() if k != "points"}, "experiment": "parallel",
                      "grid": {"kappa": [0.5, 1.0], "beta": [4.0]}, "tau": {"values": [0.0]}},
     }.items():
@@ -56,6 +57,7 @@ def _params_for(name: str, data: dict) -> dict:
         "calibration": {"DATASET": data["calibration"], "FINE": data["calibration"]},
         "distinguishability": {"DATASET": data["distinguishability"], "OUT_OF_PHASE": data["out_of_phase"],
                                "LETTERS": ["C"]},
+        "noise": {"DATASET": data["noise"]},
         "dip_map": {"DATASET": data["paper"], "DIPS_OUT": data["paper"].replace(".nc", "_dips.csv")},
         "beyond": {"IN_PHASE": data["paper"], "OUT_OF_PHASE": data["out_of_phase"], "ANGLES": data["angles"],
                    "GIF": None},
@@ -78,7 +80,7 @@ def test_notebook_runs_on_small_data(path, small_data):
 
 def test_every_notebook_has_a_test():
     assert {p.stem for p in NOTEBOOKS} == {"dips", "trajectories", "parameter_space", "beam_splitter", "calibration",
-                                           "beyond", "distinguishability", "dip_map"}
+                                           "beyond", "distinguishability", "dip_map", "noise"}
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
