@@ -49,3 +49,18 @@ def test_cli_writes_a_gif_and_rejects_bad_input(tiny_nc, tmp_path):
         assert im.format == "GIF" and im.n_frames == 5
     bad = subprocess.run(cmd[:5] + ["X"] + cmd[6:], capture_output=True, text=True, cwd=ROOT, timeout=300)
     assert bad.returncode == 2 and "--point 'X'" in bad.stderr and "Traceback" not in bad.stderr
+
+
+def test_animate_in_process_writes_frames_and_refuses_a_missing_point(tiny_nc, tmp_path, capsys):
+    from PIL import Image
+
+    from hom import animate
+
+    out = tmp_path / "in.gif"
+    assert animate.main([str(tiny_nc), "--point", "C", "--tau", "1.0", "--realisation", "1", "--every", "4",
+                         "--grid", "10", "--size", "80", "--out", str(out)]) == 0
+    with Image.open(out) as im:
+        assert im.n_frames == 4
+    assert animate.main([str(tiny_nc), "--point", "Z", "--tau", "0", "--out", str(tmp_path / "z.gif")]) == 2
+    assert "--point 'Z'" in capsys.readouterr().err
+    assert animate.main([str(tiny_nc), "--point", "C", "--tau", "0", "--out", str(tmp_path / "z.webm")]) == 2
