@@ -74,3 +74,44 @@ def follow_dips(ds: xr.Dataset, letter: str, *, min_depth: float = 0.1) -> list[
                 row.update(tau=expected, visibility=np.nan, depth=np.nan, classes=[], found=False)
             rows.append(row)
     return rows
+
+
+def arrival_offset(ds: xr.Dataset, k: int, tau0: float) -> float:
+    """Where a dip of the equal pair at tau0 [lambda_F] goes when droplet 2 walks at V2: at the
+    same arrival-time offset tau0 / V1 at the crossing, r1/V1 - tau0/V1 = (r1 - tau)/V2, so
+    tau = r1 (1 - V2/V1) + tau0 V2/V1 (the additive rule is tau0 + r1 (1 - V2/V1))."""
+    v1, v2 = (float(v) for v in ds.droplet_speed.values[k])
+    return arrival_shift(ds, k) + tau0 * v2 / v1
+
+
+def shift_rules(ds: xr.Dataset, letter: str, *, reach: float = 1.0) -> list[dict]:
+    """For each dip of the equal pair and each mismatch: both predictions (additive, arrival)
+    and the dip found nearest to either within ``reach`` [lambda_F] (tau, depth, classes);
+    ``closer``: which prediction lies nearer to it (None when no dip is found)."""
+    from hom.analysis import dip_table
+
+    rows = []
+    table = dip_table(ds, resamples=0)
+    found = {}
+    for r in table:
+        if r["depth"] > 0:
+            found.setdefault(str(r["point"]), []).append(r)
+    points = mismatch_points(ds, letter)
+    ref_name = next((str(ds.point_name.values[k]) for ratio, k in points if ratio == 1.0), None)
+    if ref_name is None:
+        return rows
+    for ref in found.get(ref_name, []):
+        for ratio, k in points:
+            if ratio == 1.0:
+                continue
+            additive, arrival = ref["tau"] + arrival_shift(ds, k), arrival_offset(ds, k, ref["tau"])
+            cands = [d for d in found.get(str(ds.point_name.values[k]), [])
+                     if min(abs(d["tau"] - additive), abs(d["tau"] - arrival)) <= reach]
+            row = {"point": letter, "dip": ref["tau"], "ratio": ratio, "additive": additive, "arrival": arrival,
+                   "tau": np.nan, "depth": np.nan, "classes": [], "closer": None}
+            if cands:
+                d = min(cands, key=lambda d: min(abs(d["tau"] - additive), abs(d["tau"] - arrival)))
+                closer = "arrival" if abs(d["tau"] - arrival) < abs(d["tau"] - additive) else "additive"
+                row.update(tau=d["tau"], depth=d["depth"], classes=d["classes"], closer=closer)
+            rows.append(row)
+    return rows

@@ -5,6 +5,8 @@
 #     text_representation:
 #       extension: .py
 #       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.8
 #   kernelspec:
 #     display_name: Python 3 (ipykernel)
 #     language: python
@@ -36,10 +38,10 @@ if REGENERATE:
     run_sweep(load_preset("splitter"), WITH, resume=True)
 
 # %%
-import matplotlib.pyplot as plt  # noqa: E402
-import pandas as pd  # noqa: E402
+import matplotlib.pyplot as plt
+import pandas as pd
 
-import hom.analysis as analysis  # noqa: E402
+import hom.analysis as analysis
 
 runs = {"without splitter": analysis.open_sweep(WITHOUT), "with splitter": analysis.open_sweep(WITH)}
 fig, ax = plt.subplots(figsize=(6, 3.6))

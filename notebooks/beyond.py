@@ -5,6 +5,8 @@
 #     text_representation:
 #       extension: .py
 #       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.8
 #   kernelspec:
 #     display_name: Python 3 (ipykernel)
 #     language: python
@@ -37,12 +39,12 @@ if REGENERATE:
         run_sweep(load_preset(name), path, resume=True)
 
 # %%
-from pathlib import Path  # noqa: E402
+from pathlib import Path
 
-import pandas as pd  # noqa: E402
+import pandas as pd
 
-import hom.analysis as analysis  # noqa: E402
-import hom.plots as plots  # noqa: E402
+import hom.analysis as analysis
+import hom.plots as plots
 
 inp, outp, ang = (analysis.open_sweep(p) for p in (IN_PHASE, OUT_OF_PHASE, ANGLES))
 fig = plots.phase_figure(inp, outp)
@@ -70,7 +72,9 @@ rows["classes"] = rows["classes"].map(", ".join)
 rows.round(2)
 
 # %% [markdown]
-# A run as a film (`python -m hom.animate FILE.nc --point C --tau 2.07 --realisation 5 --out run.gif`).
+# A run as a film: the large orbit of `data/figures/animations/orbit_large.gif` is point A, τ 2.39,
+# realisation 62 of `data/paper.nc` (`hom animate ../data/paper.nc --point A --tau 2.39 --realisation 62
+# --out run.gif`; `tools/make_figures.py --films` picks it with `hom.analysis.representatives`).
 
 # %%
 if GIF and Path(GIF).exists():

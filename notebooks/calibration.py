@@ -41,19 +41,19 @@ FIGURES = None  # a folder to save the figures in
 # %%
 if REGENERATE:
     from hom.config import load_preset
-    from hom.runner import run_sweep
+    from hom.sweep import run_sweep
 
     run_sweep(load_preset("calibration"), DATASET, resume=True)
     run_sweep(load_preset("calibration_final"), FINE, resume=True)
 
 # %%
-from pathlib import Path  # noqa: E402
+from pathlib import Path
 
-import pandas as pd  # noqa: E402
+import pandas as pd
 
-import hom.calibration as calibration  # noqa: E402
-import hom.plots as plots  # noqa: E402
-from hom.analysis import open_sweep  # noqa: E402
+import hom.calibration as calibration
+import hom.plots as plots
+from hom.analysis import open_sweep
 
 # %% [markdown]
 # ## Coarse pass: the whole map

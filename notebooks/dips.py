@@ -5,6 +5,8 @@
 #     text_representation:
 #       extension: .py
 #       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.8
 #   kernelspec:
 #     display_name: Python 3 (ipykernel)
 #     language: python
@@ -33,10 +35,10 @@ if REGENERATE:
     run_sweep(load_preset("paper"), DATASET, resume=True)
 
 # %%
-import pandas as pd  # noqa: E402
+import pandas as pd
 
-import hom.analysis as analysis  # noqa: E402
-import hom.plots as plots  # noqa: E402
+import hom.analysis as analysis
+import hom.plots as plots
 
 ds = analysis.open_sweep(DATASET)
 print(ds.attrs["title"], "|", ds.sizes["realisation"], "realisations per tau |", ds.attrs["git_commit"][:10])

@@ -5,6 +5,8 @@
 #     text_representation:
 #       extension: .py
 #       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.8
 #   kernelspec:
 #     display_name: Python 3 (ipykernel)
 #     language: python
@@ -31,16 +33,16 @@ REGENERATE = False  # True: (re)run the full-scale sweep first (resumable; see R
 # %%
 if REGENERATE:
     from hom.config import load_preset
-    from hom.runner import run_sweep
+    from hom.sweep import run_sweep
 
     run_sweep(load_preset("distinguishability"), DATASET, resume=True)
 
 # %%
-import pandas as pd  # noqa: E402
+import pandas as pd
 
-import hom.distinguish as distinguish  # noqa: E402
-import hom.plots as plots  # noqa: E402
-from hom.analysis import open_sweep  # noqa: E402
+import hom.distinguish as distinguish
+import hom.plots as plots
+from hom.analysis import open_sweep
 
 ds = open_sweep(DATASET)
 oop = open_sweep(OUT_OF_PHASE) if OUT_OF_PHASE else None

@@ -39,11 +39,11 @@ if REGENERATE:
     run_sweep(load_preset("parallel"), PARALLEL, resume=True)
 
 # %%
-import pandas as pd  # noqa: E402
+import pandas as pd
 
-import hom.analysis as analysis  # noqa: E402
-import hom.plots as plots  # noqa: E402
-from hom.params import bath_curves  # noqa: E402
+import hom.analysis as analysis
+import hom.plots as plots
+from hom.params import bath_curves
 
 sweeps = [analysis.open_sweep(p) for p in SWEEPS]
 parallel = analysis.open_sweep(PARALLEL) if PARALLEL else None

@@ -37,9 +37,9 @@ if REGENERATE:
     run_sweep(load_preset("parameter_space"), DATASETS[1], resume=True)
 
 # %%
-import hom.analysis as analysis  # noqa: E402
-import hom.plots as plots  # noqa: E402
-import hom.rerun as rerun  # noqa: E402
+import hom.analysis as analysis
+import hom.plots as plots
+import hom.rerun as rerun
 
 cases, sources = {}, {}
 for path in DATASETS:
