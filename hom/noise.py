@@ -8,7 +8,8 @@ value over tau at that eps. This is the dip's own visibility at eps = 0 and stay
 noise fills the dip in (it falls towards 0, not to "no dip"). Errors: realisations resampled at
 each tau (seeded), as for the dips. The halving strength is where the visibility first falls
 below half its noise-free value, interpolated linearly in log eps between the two strengths
-around the crossing (NaN if it never does on the grid).
+around the crossing (NaN if it never does on the grid, or does already at the smallest nonzero
+strength, below which the grid cannot place it).
 """
 
 from __future__ import annotations
@@ -73,12 +74,13 @@ def followed_dips(ds: xr.Dataset, *, resamples: int = BOOTSTRAP_RESAMPLES, seed:
 
 def halving(eps: np.ndarray, visibility: np.ndarray) -> float:
     """The first eps where ``visibility`` falls below half its value at eps[0] = 0, linear in
-    log eps between the grid strengths around it; NaN if it never does."""
+    log eps between the grid strengths around it; NaN if it never does, or if it does already at
+    eps[1] (then it halves somewhere in (0, eps[1]])."""
     target = 0.5 * visibility[0]
     for k in range(1, eps.size):
         if visibility[k] < target:
             if k == 1:
-                return float(eps[1])  # already halved at the smallest nonzero strength
+                return float("nan")  # halved below the smallest nonzero strength: not located
             a, b = np.log(eps[k - 1]), np.log(eps[k])
             va, vb = visibility[k - 1], visibility[k]
             return float(np.exp(a + (target - va) * (b - a) / (vb - va)))

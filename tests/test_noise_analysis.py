@@ -20,7 +20,7 @@ def test_halving_is_log_linear_between_the_strengths_around_it():
     vis = np.array([0.8, 0.7, 0.3, 0.1])
     # 0.4 lies 3/4 of the way from 0.7 to 0.3: log eps = log 1e-4 + 0.75 (log 1e-3 - log 1e-4)
     assert noise.halving(eps, vis) == pytest.approx(10 ** (-4 + 0.75))
-    assert noise.halving(eps, np.array([0.8, 0.3, 0.2, 0.1])) == 1e-4
+    assert math.isnan(noise.halving(eps, np.array([0.8, 0.3, 0.2, 0.1])))  # somewhere in (0, 1e-4]: not placed
     assert math.isnan(noise.halving(eps, np.array([0.8, 0.8, 0.7, 0.6])))
 
 
@@ -42,7 +42,7 @@ def test_followed_visibility_counts_the_runs_left_in_the_dip():
     np.testing.assert_allclose(f.visibility.values[0], [1.0, 1 / 3, 0.0])
     # the bootstrap error of 10 of 30 is the binomial one
     assert f.visibility_error.values[0, 1] == pytest.approx(math.sqrt((1 / 3) * (2 / 3) / 30), rel=0.2)
-    assert f.halving_noise.values[0] == 0.01  # below half (1/3 < 1/2) at the smallest nonzero strength
+    assert np.isnan(f.halving_noise.values[0])  # below half (1/3 < 1/2) already at the smallest strength
     fig = noise.noise_figure(f)
     assert fig.axes[0].lines and fig.axes[0].get_title() == "point P"
 
