@@ -41,6 +41,9 @@ _FIG = Path(__file__).parent / "_static" / "figures"
 _FIG.mkdir(parents=True, exist_ok=True)
 for png in sorted((ROOT / "data" / "figures").glob("*.png")):
     shutil.copy2(png, _FIG / png.name)
+(_FIG / "animations").mkdir(exist_ok=True)
+for gif in sorted((ROOT / "data" / "figures" / "animations").glob("*.gif")):
+    shutil.copy2(gif, _FIG / "animations" / gif.name)
 # The config reference is generated from the schema, so it cannot disagree with the code.
 from hom.schema import schema_markdown  # noqa: E402
 

@@ -163,7 +163,7 @@ def representatives(ds: xr.Dataset, *, include_unresolved: bool = False) -> dict
 
 def compare_sweeps(a: xr.Dataset, b: xr.Dataset) -> dict:
     """Two paired sweeps (same config and seed, e.g. before and after a change) outcome by outcome
-    and class by class: runs, outcomes that differ, the largest |P_a - P_b| and that over its
+    and class by class: runs, outcomes that differ, the largest ``|P_a - P_b|`` and that over its
     binomial error (errors of the two added in quadrature), overall and per point; and each run
     whose outcome differs (point, tau, realisation, class in a, class in b)."""
     pa, pb = probabilities(a), probabilities(b)
