@@ -83,4 +83,5 @@ def test_every_shipped_preset_loads_and_plans(name):
     cfg = load_preset(name)
     chunks = plan_chunks(cfg)
     assert chunks and sum(c.size for c in chunks) == (
-        len(cfg.points) * max(1, len(cfg.angles or [])) * len(cfg.taus) * cfg.section("run")["realisations"])
+        len(cfg.points) * max(1, len(cfg.angles or [])) * max(1, len(cfg.noises or [])) * len(cfg.taus)
+        * cfg.section("run")["realisations"])

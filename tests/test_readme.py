@@ -72,3 +72,14 @@ def test_the_flop_table_adds_up_to_the_bench_ceiling():
     pieces = [line for line in table[0].splitlines() if line.startswith("| ") and not line.startswith("|---")]
     total = sum(int(line.rstrip(" |").rsplit("|", 1)[1]) for line in pieces)
     assert total == int(table[1].split("**")[0]) == FLOPS_PER_TERM["table"]
+
+
+def test_the_schema_table_names_every_key():
+    from hom.schema import POINT, SCHEMA, schema_markdown
+
+    table = schema_markdown()
+    for section, keys in SCHEMA.items():
+        for key in keys:
+            assert f"`{section + '.' if section else ''}{key}`" in table, (section, key)
+    for key in POINT:
+        assert f"`points[].{key}`" in table or f"`{key}`" in table, key

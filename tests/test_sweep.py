@@ -105,7 +105,8 @@ def test_interrupt_then_resume_equals_uninterrupted(tiny_run, tmp_path):
     sweep.run_sweep(one_chunk_launches, out, resume=True, progress=False, on_chunk_saved=computed.append)
     assert len(computed) == 2  # only the missing chunks
     assert not parts.exists()
-    _same_data(open_sweep(tiny_run), open_sweep(out))
+    clean = sweep.run_sweep(one_chunk_launches, tmp_path / "clean.nc", progress=False)
+    _same_data(open_sweep(clean), open_sweep(out))
 
 
 def test_sigkill_then_resume(tmp_path):
@@ -343,11 +344,12 @@ def test_truncated_part_is_recomputed_on_resume(tiny_run, tmp_path, capsys):
     assert len(parts) == 3
     data = parts[1].read_bytes()
     parts[1].write_bytes(data[: len(data) // 2])  # a part cut short, as by a full disk
-    sweep.run_sweep(load_preset("tiny").with_overrides(run={"launch_trajectories": 1}), out, resume=True,
-                    progress=False)
+    one_chunk_launches = load_preset("tiny").with_overrides(run={"launch_trajectories": 1})
+    sweep.run_sweep(one_chunk_launches, out, resume=True, progress=False)
     err = capsys.readouterr().err
     assert f"part {parts[1].name} is damaged; recomputing it" in err
-    _same_data(open_sweep(tiny_run), open_sweep(out))
+    _same_data(open_sweep(sweep.run_sweep(one_chunk_launches, tmp_path / "clean.nc", progress=False)),
+               open_sweep(out))
 
 
 def test_second_writer_is_refused_and_a_stale_lock_taken_over(tmp_path):

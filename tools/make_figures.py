@@ -97,6 +97,18 @@ def figures():
             OUT / "distinguishability.png", dpi=100)
     if (DATA / "angles.nc").exists():
         plots.angle_figure(analysis.open_sweep(DATA / "angles.nc")).savefig(OUT / "angles.png", dpi=110)
+    if (DATA / "dip_map.nc").exists():
+        from hom import dipmap
+
+        ds = analysis.open_sweep(DATA / "dip_map.nc")
+        table = dipmap.map_table(ds)
+        dipmap.dip_map_figure(table, axes="bath").savefig(OUT / "dip_map_bath.png", dpi=100)
+        dipmap.dip_map_figure(table, axes="beta_kappa").savefig(OUT / "dip_map_beta_kappa.png", dpi=100)
+    if (DATA / "noise.nc").exists():
+        from hom import noise
+
+        noise.noise_figure(noise.followed_dips(analysis.open_sweep(DATA / "noise.nc"))).savefig(
+            OUT / "noise_visibility.png", dpi=110)
 
 
 def films():
