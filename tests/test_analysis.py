@@ -170,3 +170,20 @@ def test_a_flat_bottomed_dip_sits_at_the_centre_of_its_floor():
     assert len(rows) == 1
     assert rows[0]["tau"] == pytest.approx(0.0, abs=1e-9)
     assert rows[0]["tau_left"] < -1.27 < 1.27 < rows[0]["tau_right"]
+
+
+def test_the_line_a_sweep_prints_runs_as_printed(tmp_path, capsys):
+    import re
+    import subprocess
+    import sys
+
+    from hom import sweep
+
+    out = tmp_path / "t.nc"
+    assert sweep.main(["--preset", "tiny", "--out", str(out)]) == 0
+    printed = re.search(r"in Python: (.*)\)$", capsys.readouterr().out.strip()).group(1)
+    assert printed.startswith("hom.analysis.probabilities(")
+    run = subprocess.run([sys.executable, "-c", f"import hom; P = {printed}; print(float(P.probability.sum()))"],
+                         capture_output=True, text=True, cwd=tmp_path)
+    assert run.returncode == 0, run.stderr
+    assert float(run.stdout) == 2.0  # one point, two tau: the classes of each tau add up to 1
