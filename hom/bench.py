@@ -38,7 +38,7 @@ BENCH_D_HAT = 0.13
 
 #: Floating-point operations of one history term (one lane of kernels/walker.py push_factor and
 #: its share of history_sum), a fused multiply-add counted as 2, a square root as 1, compares,
-#: floors, selects and conversions as 0 (README "Performance" derives them line by line):
+#: floors, selects and conversions as 0 (docs/performance-record.md derives them line by line):
 #: separation 2, rho^2 3, square root 1, Bessel pair 14 (index 1, fraction 1, two cubics 12),
 #: J1/rho + 2 a J0 3, exponent 1, exponential 16 (degree-8 polynomial; the table path, where an
 #: exponent of the four reaches 1/8, has 14, so the count is an upper bound), damping product 1,

@@ -1,5 +1,5 @@
 """The calibration of the paper's unstated constants (a_A for all points, C per point): score and
-decision rule, fixed before the runs they judge (README "The calibration", docs/model.md 3).
+decision rule, fixed before the runs they judge (docs/results.md "The calibration", docs/model.md 3).
 
 Score. The paper names, at each of its points A-F, which class makes each dip and (mostly) where
 the dip is. Each such statement is a *feature*: a set of classes and a tau window [lambda_F].

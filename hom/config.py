@@ -1,4 +1,4 @@
-"""Sweep configuration: a TOML file, validated against :data:`SCHEMA` (documented in README).
+"""Sweep configuration: a TOML file, validated against :data:`SCHEMA` (documented in docs/user-guide/config.md).
 
 Each key has a type, a unit, an allowed range and a default; unknown keys are errors. Parameter
 points come either from bath inputs (d_hat or diameter_mm, gamma_ratio, drag, a_A, alpha_model)

@@ -16,12 +16,12 @@ from hom.errors import ParameterError
 from hom.params import ModelParams
 from hom.quadrature import HistoryPlan, auto_tiers, history_plan
 
-#: Converged for class probabilities (README, data/convergence): halving it changes none.
+#: Converged for class probabilities (docs/numerics.md, data/convergence): halving it changes none.
 DEFAULT_DT = 1.0 / 16.0
 #: History quadrature: "auto" (tiers from the tolerance) or "brute" (every step).
 DEFAULT_TIERS = "auto"
 #: Target relative error of the tiered history sum against the brute-force sum. Set by what the
-#: class probabilities need (README, Numerics: 1e-4 moves 2-3 of 760 paired outcomes at C and
+#: class probabilities need (docs/numerics.md: 1e-4 moves 2-3 of 760 paired outcomes at C and
 #: F, at most 1.0 sigma, like any rounding change does; 2e-7 was the force-level choice).
 DEFAULT_TOL = 1e-4
 #: Bessel functions in the history sum: "table" (cubic Hermite, spacing 1/32) or "exact".

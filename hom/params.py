@@ -21,7 +21,7 @@ from hom.free_walker import free_speed, sideways_mass, walking_threshold  # noqa
 from hom.paper import PAPER_POINTS, PAPER_PRINTED_D_HAT
 
 G = 9.81  # gravitational acceleration [m/s^2]
-#: The wave-amplitude prefactor hom decided by calibration against the paper (README, "The
+#: The wave-amplitude prefactor hom decided by calibration against the paper (docs/results.md, "The
 #: calibration"; data/calibration.nc and data/calibration_fine.nc).
 CALIBRATED_A_A = 1.7
 
@@ -260,7 +260,7 @@ def from_bath(
 
     Give the droplet either as ``diameter_mm`` [mm] or as ``d_hat`` = d / lambda_F.
     gamma_ratio: Gamma = gamma / gamma_F in (0, 1). drag: C, typically 0.17 to 0.33.
-    a_A: O(1) prefactor of the wave amplitude A (uncertain; default: the calibrated 1.7, README
+    a_A: O(1) prefactor of the wave amplitude A (uncertain; default: the calibrated 1.7, docs/results.md
     "The calibration"; sqrt 2 was the earlier choice). alpha_model: see :class:`AlphaModel`.
     """
     bath = bath or Bath()
@@ -377,7 +377,7 @@ def paper_table(drags=(0.17, 0.33), a_As=(math.sqrt(2.0), 1.7), *, printed_d_hat
     return rows
 
 
-if __name__ == "__main__":  # pragma: no cover - prints the README table
+if __name__ == "__main__":  # pragma: no cover - prints the paper-points table
     for r in paper_table():
         print(
             f"| {r['point']} | {r['d_hat']:.4f} | {r['gamma_ratio']} | {r['drag']} | {r['a_A']:.4f} | "

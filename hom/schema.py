@@ -1,5 +1,5 @@
-"""The config schema: every key's type, unit, allowed range, default and meaning (README,
-"Config schema"). Defaults and ranges come from the modules that own them (hom.launch,
+"""The config schema: every key's type, unit, allowed range, default and meaning
+(docs/user-guide/config.md). Defaults and ranges come from the modules that own them (hom.launch,
 hom.numerics, hom.classify, hom.params); the words for point quantities from hom.variables.
 """
 
@@ -56,13 +56,13 @@ SCHEMA: dict[str, dict[str, Key]] = {
                             1, 1_000_000),
         "t_end": Key(_NUM, launch.T_END, "T_F M_e", "(0, 100000]", "end of each run", 0.0, 1e5),
         "dt": Key(_NUM, numerics.DEFAULT_DT, "T_F M_e", _interval(numerics.DT_RANGE, "(]"),
-                  "time step (1/16: converged, see README)", *numerics.DT_RANGE),
+                  "time step (1/16: converged, see the numerics page)", *numerics.DT_RANGE),
         "history": Key(_NUM, numerics.DEFAULT_HISTORY, "T_F M_e", _interval(numerics.HISTORY_RANGE, "[]"),
                        "memory window of the history sum", *numerics.HISTORY_RANGE),
         "tiers": Key(str, numerics.DEFAULT_TIERS, "", ", ".join(numerics.TIERS),
                      "history quadrature (auto: tiered to tol)", choices=numerics.TIERS),
         "tol": Key(_NUM, numerics.DEFAULT_TOL, "", _interval(numerics.TOL_RANGE, "[]"),
-                   "target relative force error of auto tiers (1e-4: converged for the classes, see README)",
+                   "target relative force error of auto tiers (1e-4: converged for the classes, see the numerics page)",
                    *numerics.TOL_RANGE),
         "bessel": Key(str, numerics.DEFAULT_BESSEL, "", ", ".join(numerics.BESSEL), "Bessel functions in the history sum",
                       choices=numerics.BESSEL),
@@ -133,7 +133,7 @@ DIRECT_KEYS = ("kappa", "beta", "alpha_hat", "memory")
 
 
 def schema_markdown() -> str:
-    """The README table of every key."""
+    """The table of every key (docs/user-guide/config.md)."""
     lines = ["| key | type | unit | allowed | default | meaning |", "|---|---|---|---|---|---|"]
 
     def kind(k: Key) -> str:

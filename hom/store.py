@@ -319,8 +319,9 @@ def open_sweep(path) -> xr.Dataset:
     Args:
         path: a netCDF file.
     Returns:
-        The Dataset (dims point[, angle], tau, realisation[, droplet, time]; see README "The
-        dataset"). A missing, corrupt or foreign file raises a one-line DatasetError.
+        The Dataset (dims point[, angle][, noise], tau, realisation[, droplet, time]; see
+        docs/user-guide/dataset.md). A missing, corrupt or foreign file raises a one-line
+        DatasetError.
     """
     import xarray as xr
 
