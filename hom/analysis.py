@@ -6,11 +6,13 @@ Everything takes the Dataset written by ``hom sweep`` (open it with :func:`open_
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import xarray as xr
 
 from hom.classify import Outcome
-from hom.dips import BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED, bootstrap_dips, curve_dips, find_dips
+from hom.dips import BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED, bootstrap_dips, curve_dips, find_dips, wilson_half_width
 from hom.launch import TAU_MAX
 from hom.errors import DatasetError
 from hom.store import config_of, open_sweep
@@ -28,10 +30,8 @@ def wilson_interval(k, n, z: float = 1.0):
     if not isinstance(n, xr.DataArray):
         n = np.asarray(n, dtype=float)
     with np.errstate(invalid="ignore", divide="ignore"):
-        p = k / n
-        denom = 1.0 + z * z / n
-        centre = (p + z * z / (2 * n)) / denom
-        half = z * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom
+        centre = (k / n + z * z / (2 * n)) / (1.0 + z * z / n)
+    half = wilson_half_width(k, n, z)
     return centre - half, centre + half
 
 
@@ -65,7 +65,7 @@ def probabilities(ds: xr.Dataset, *, z: float = 1.0) -> xr.Dataset:
             "count": var(counts, "realisations in class"),
             "n": var(n, "classified realisations"),
             "probability": var(p, "probability of class"),
-            "error": var(0.5 * (hi - lo), f"half-width of the Wilson interval ({z:g} sigma)"),
+            "error": var(wilson_half_width(counts, n, z), f"half-width of the Wilson interval ({z:g} sigma)"),
             "wilson_low": var(lo, f"Wilson interval low ({z:g} sigma)"),
             "wilson_high": var(hi, f"Wilson interval high ({z:g} sigma)"),
         }
@@ -89,8 +89,6 @@ SCAN_DIMS = ("angle", "noise")
 
 def _blocks(ds: xr.Dataset):
     """(selection, labels) for every point (and angle, noise on such axes) of a sweep."""
-    import itertools
-
     scans = [d for d in SCAN_DIMS if d in ds.dims]
     for k in range(ds.sizes["point"]):
         name = str(ds.point_name.values[k])

@@ -91,20 +91,28 @@ def find_dips(tau, p_unc, *, error=None, min_depth: float = 0.1, n_sigma: float 
     return dips
 
 
-def _wilson_half(k, n, z=1.0):
+def wilson_half_width(k, n, z: float = 1.0):
+    """Half the width of the Wilson score interval for k successes in n trials (z sigma); not
+    zero at k = 0 or k = n: 1 / (2 (n + 1)) there at z = 1."""
     with np.errstate(invalid="ignore", divide="ignore"):
         p = k / n
         return z * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1.0 + z * z / n)
 
 
+def class_fraction(codes: np.ndarray, code: int) -> np.ndarray:
+    """P(code | tau) from one block's outcome codes [tau, realisation] (negative: unclassified)."""
+    n = (codes >= 0).sum(axis=1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return (codes == code).sum(axis=1) / n
+
+
 def curve_dips(codes: np.ndarray, tau, classes: list[str], *, codes_of: dict[str, int], **kwargs):
     """:func:`find_dips` of one block's outcome codes [tau, realisation] (negative: unclassified)."""
     n = (codes >= 0).sum(axis=1).astype(float)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        prob = {c: (codes == codes_of[c]).sum(axis=1) / n for c in classes}
+    prob = {c: class_fraction(codes, codes_of[c]) for c in classes}
     k_unc = (codes == codes_of["uncorrelated"]).sum(axis=1)
     bound = {c: v for c, v in prob.items() if c not in ("uncorrelated", "unresolved")}
-    return find_dips(tau, prob["uncorrelated"], error=_wilson_half(k_unc, n), class_probs=bound, **kwargs)
+    return find_dips(tau, prob["uncorrelated"], error=wilson_half_width(k_unc, n), class_probs=bound, **kwargs)
 
 
 def _matching(dip, resampled):

@@ -156,7 +156,7 @@ def largest_partner_force(beta: float, alpha_hat: float, memory: float) -> float
 
 def pending_changes(d_lo: np.ndarray, w_lo: np.ndarray, params, history: float):
     """Steps 1-4 for watched pairs: (P [n, 2] bound on each droplet's velocity change still to
-    come, turn [n, 2] its largest heading or relative speed change, speeds (2,))."""
+    come, turn [n, 2] its largest heading or relative speed change)."""
     drops = params.per_droplet(2)
     responses = [walker_response(drops.own(i)) for i in range(2)]
     speeds = np.array([r.speed for r in responses])
@@ -171,12 +171,12 @@ def pending_changes(d_lo: np.ndarray, w_lo: np.ndarray, params, history: float):
             f_max = largest_partner_force(drops.beta[i][j], drops.alpha_hat, drops.memory)
             change.append(2.0 * (r.sideways + r.inline) * impulse + f_max * (r.sideways_tail + r.inline_tail))
             turn.append(2.0 * max(r.sideways, r.inline) * impulse / r.speed)
-    return np.stack(change, axis=1), np.stack(turn, axis=1), speeds
+    return np.stack(change, axis=1), np.stack(turn, axis=1)
 
 
 def bound_holds(d_lo: np.ndarray, w_lo: np.ndarray, params, history: float = 20.0) -> np.ndarray:
     """Step 5 for pairs watched long enough: True where they can no longer rebind."""
-    change, turn, _ = pending_changes(d_lo, w_lo, params, history)
+    change, turn = pending_changes(d_lo, w_lo, params, history)
     return np.all(turn <= STOP_MAX_LINEAR_TURN, axis=1) & (change.sum(axis=1) < 0.5 * np.asarray(w_lo))
 
 
@@ -221,7 +221,6 @@ class StopWatch:
         far = (d >= STOP_MIN_DISTANCE) & (w > 0)
         start = far & np.isnan(self.since)
         self.since[start] = t
-        self.d_lo[start], self.w_lo[start] = np.inf, np.inf
         self.since[~far] = np.nan
         self.d_lo = np.where(far, np.minimum(self.d_lo, d), np.inf)
         self.w_lo = np.where(far, np.minimum(self.w_lo, w), np.inf)

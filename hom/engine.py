@@ -21,7 +21,7 @@ from hom.kernels import walker
 from hom.numerics import (DEFAULT_BESSEL, DEFAULT_DT, DEFAULT_HISTORY, DEFAULT_TIERS, DEFAULT_TOL,
                           SPEED_LIMIT_FACTOR, Numerics, record_schedule)
 from hom.params import DropletParams, ModelParams
-from hom.history import EXP_TABLE_SIZE, coupling, quadrature_struct  # noqa: F401  (public via hom.engine)
+from hom.history import quadrature_struct
 
 if TYPE_CHECKING:  # imported where used: a sweep steps without it (hom.store.load_writer)
     import xarray as xr
@@ -275,12 +275,13 @@ def run_batch(
     bounds = np.linspace(0, n_traj, threads + 1).astype(int)
     flips = np.zeros(positions.shape[:2], dtype=np.int32) if split_flip is None else np.asarray(split_flip)
     eps = np.broadcast_to(np.asarray(noise, dtype=np.float64), (n_traj,))
-    keys = np.zeros(n_traj, dtype=np.int32) if noise_key is None else np.asarray(noise_key)
+    keys = None if noise_key is None else np.asarray(noise_key)
 
     def shard(k):
         a, b = bounds[k], bounds[k + 1]
         return _run_shard(params, positions[a:b], np.asarray(velocities)[a:b], numerics, device,
-                          marks, flips[a:b], split_halfwidth, early_stop, phase, eps[a:b], keys[a:b])
+                          marks, flips[a:b], split_halfwidth, early_stop, phase, eps[a:b],
+                          None if keys is None else keys[a:b])
 
     if threads == 1:
         parts = [shard(0)]

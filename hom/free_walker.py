@@ -141,13 +141,12 @@ def impulse_responses(params, *, dt: float | None = None):
         u = np.empty(n)
         u[0] = 1.0 / kappa
         for k in range(n - 1):
-            past = p[lag + k - lag:lag + k][::-1]  # p(t - z_1), ..., p(t - z_W)
+            past = p[k:lag + k][::-1]  # p(t - z_1), ..., p(t - z_W)
             here = p[lag + k]
             accel = (kernel @ (here - past) - u[k]) / kappa
             p_pred = here + dt * u[k]
             u_pred = u[k] + dt * accel
-            past_next = p[lag + k + 1 - lag:lag + k + 1][::-1]
-            past_next = past_next.copy()
+            past_next = p[k + 1:lag + k + 1][::-1]  # the past one step on: p(t), ..., p(t + dt - z_W)
             accel_pred = (kernel @ (p_pred - past_next) - u_pred) / kappa
             p[lag + k + 1] = here + 0.5 * dt * (u[k] + u_pred)
             u[k + 1] = u[k] + 0.5 * dt * (accel + accel_pred)

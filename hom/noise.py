@@ -20,13 +20,12 @@ import xarray as xr
 
 from hom.analysis import dip_table
 from hom.classify import Outcome
-from hom.dips import BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED
+from hom.dips import BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED, class_fraction
 
 
 def _visibility(codes: np.ndarray, k_tau: int) -> float:
     """(P_max - P(tau_k)) / P_max of P(uncorrelated) from codes [tau, realisation]."""
-    n = (codes >= 0).sum(axis=1)
-    p = (codes == Outcome.UNCORRELATED.value).sum(axis=1) / np.maximum(n, 1)
+    p = class_fraction(codes, Outcome.UNCORRELATED.value)
     p_max = float(p.max())
     return (p_max - float(p[k_tau])) / p_max if p_max > 0 else np.nan
 

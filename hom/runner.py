@@ -38,7 +38,7 @@ def step_chunks(cfg: SweepConfig, chunks: list[Chunk], marks: list[int], *, earl
     launches = [chunk_launch(cfg, c) for c in chunks]
     pos0, vel0, flips = (np.concatenate([launch[k] for launch in launches]) for k in range(3))
     noise = np.concatenate([np.full(c.size, chunk_noise(cfg, c)) for c in chunks])
-    keys = np.concatenate([noise_keys(cfg, c) for c in chunks])
+    keys = np.concatenate([noise_keys(cfg, c) for c in chunks]) if np.any(noise > 0) else None
     return run_batch(point_params(cfg, chunks[0].point), pos0, vel0, t_end=run["t_end"], numerics=run_numerics(cfg),
                      marks=marks, device=run["device"], threads=threads, split_flip=flips, early_stop=early_stop,
                      return_decided=True, phase=phase_signs(cfg), split_halfwidth=splitter_halfwidth(cfg),

@@ -155,7 +155,7 @@ def test_the_whole_response_is_in_the_bound():
     """The overshoot and the in-line term: the pending change is 2 (R_side + R_inline) times the
     impulse bound plus the settled tail, so a lighter walker (larger 1/kappa) needs more room."""
     d, w = np.array([80.0]), np.array([1.0])
-    change, _, _ = early_stop.pending_changes(d, w, POINT, 20.0)
+    change, _ = early_stop.pending_changes(d, w, POINT, 20.0)
     r = early_stop.walker_response(POINT)
     a = early_stop.partner_envelope(d, np.array([POINT.speed]), POINT.beta, POINT.alpha_hat, POINT.memory, 20.0)
     f_max = early_stop.largest_partner_force(POINT.beta, POINT.alpha_hat, POINT.memory)
