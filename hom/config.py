@@ -119,6 +119,7 @@ def _resolve_point(k: int, given: dict) -> dict:
     params.require_walking(where)
     resolved.update(params.as_dict())
     resolved["speed"] = params.speed
+    resolved["dt"] = out.get("dt")  # None: run.dt, filled in by resolve
     if "droplet_kappa" not in resolved:
         resolved.update(_droplet_entries(params.per_droplet(2), [resolved["d_hat"]] * 2, [resolved["diameter_mm"]] * 2))
     return resolved
@@ -213,10 +214,22 @@ def window_samples(window: float, sample_every: float, dt: float) -> int:
     return int(math.floor(window / (every * dt) + 1e-9)) + 1
 
 
-def _require_multiple_of_dt(name: str, value: float, dt: float) -> None:
-    ratio = value / dt
-    if abs(ratio - round(ratio)) > 1e-6 or round(ratio) < 1:
-        raise ConfigError(f"{name} = {value:g} is not allowed; allowed: a positive multiple of run.dt = {dt:g}")
+def _require_steps(name: str, dt: float, run: dict, cls: dict, out: dict) -> None:
+    """The run's end, the classifier's samples and the saved trajectory's times fall on steps of dt."""
+    def multiple(key: str, value: float) -> None:
+        ratio = value / dt
+        if abs(ratio - round(ratio)) > 1e-6 or round(ratio) < 1:
+            raise ConfigError(f"{key} = {value:g} is not allowed; allowed: a positive multiple of {name} = {dt:g}")
+
+    multiple("run.t_end", run["t_end"])
+    samples = window_samples(cls["window"], cls["sample_every"], dt)
+    if samples < MIN_WINDOW_SAMPLES:
+        raise ConfigError(f"classify.window = {cls['window']:g} sampled every classify.sample_every = "
+                          f"{cls['sample_every']:g} at {name} = {dt:g} gives {samples} samples; allowed "
+                          f">= {MIN_WINDOW_SAMPLES} (a longer window, or a finer sample_every and dt)")
+    multiple("classify.sample_every", cls["sample_every"])
+    if out["save_trajectories"]:
+        multiple("output.trajectory_every", out["trajectory_every"])
 
 
 def _require_distinct(name: str, values, unit: str) -> None:
@@ -287,17 +300,12 @@ def resolve(raw: dict) -> SweepConfig:
     run, launch, cls, out = data["run"], data["launch"], data["classify"], data["output"]
     if not (run["device"] == "cpu" or run["device"].startswith("cuda")):
         raise ConfigError(f"run.device = {run['device']!r} is not allowed; allowed: cpu, cuda:N")
-    n_steps = run["t_end"] / run["dt"]
-    if abs(n_steps - round(n_steps)) > 1e-6:
-        raise ConfigError(f"run.t_end = {run['t_end']} must be a multiple of run.dt = {run['dt']}")
-    samples = window_samples(cls["window"], cls["sample_every"], run["dt"])
-    if samples < MIN_WINDOW_SAMPLES:
-        raise ConfigError(f"classify.window = {cls['window']:g} sampled every classify.sample_every = "
-                          f"{cls['sample_every']:g} at run.dt = {run['dt']:g} gives {samples} samples; allowed "
-                          f">= {MIN_WINDOW_SAMPLES} (a longer window, or a finer sample_every and dt)")
-    _require_multiple_of_dt("classify.sample_every", cls["sample_every"], run["dt"])
-    if out["save_trajectories"]:
-        _require_multiple_of_dt("output.trajectory_every", out["trajectory_every"], run["dt"])
+    for point in data["points"]:
+        point["dt"] = run["dt"] if point["dt"] is None else point["dt"]
+    steps = {"run.dt": run["dt"]}
+    steps.update({f"points[{k}].dt ({p['name']})": p["dt"] for k, p in enumerate(data["points"]) if p["dt"] != run["dt"]})
+    for name, dt in steps.items():
+        _require_steps(name, dt, run, cls, out)
     if cls["window"] > run["t_end"]:
         raise ConfigError(f"classify.window = {cls['window']} is out of range; allowed (0, t_end = {run['t_end']}]")
     if cls["sample_every"] > cls["window"] / 8:

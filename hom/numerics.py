@@ -18,6 +18,11 @@ from hom.quadrature import HistoryPlan, auto_tiers, history_plan
 
 #: Converged for class probabilities (docs/numerics.md, data/convergence): halving it changes none.
 DEFAULT_DT = 1.0 / 16.0
+#: Largest time step per droplet relaxation time kappa the class probabilities are checked
+#: converged at: the dip map's corners held within 2 sigma up to dt = 0.27 kappa and failed at
+#: 0.43 kappa (docs/numerics.md). A point with a coarser step gets a note, and the dip map's
+#: points use :func:`step_for`.
+MAX_DT_PER_KAPPA = 0.25
 #: History quadrature: "auto" (tiers from the tolerance) or "brute" (every step).
 DEFAULT_TIERS = "auto"
 #: Target relative error of the tiered history sum against the brute-force sum. Set by what the
@@ -118,6 +123,17 @@ def bessel_cubics(spacing: float = BESSEL_TABLE_SPACING, x_max: float = BESSEL_T
         d0, d1 = spacing * node[:-1, df], spacing * node[1:, df]
         out[:, col::2] = np.stack([f0, d0, 3.0 * (f1 - f0) - 2.0 * d0 - d1, 2.0 * (f0 - f1) + d0 + d1], axis=1)
     return out
+
+
+def step_for(kappa: float, dt: float = DEFAULT_DT) -> float:
+    """The time step for a droplet of relaxation time kappa [T_F M_e]: dt halved until it is at
+    most MAX_DT_PER_KAPPA * kappa (dt itself where it already is), so every coarser step is a
+    whole multiple of it."""
+    if not (math.isfinite(kappa) and kappa > 0):
+        raise ParameterError(f"kappa = {kappa!r} is out of range; allowed (0, inf)")
+    while dt > MAX_DT_PER_KAPPA * kappa * (1 + 1e-12):
+        dt /= 2.0
+    return dt
 
 
 def record_schedule(t_end: float, dt: float, record_every: float):

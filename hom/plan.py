@@ -17,7 +17,7 @@ from hom.config import SweepConfig, point_droplets
 from hom.early_stop import covers
 from hom.errors import ParameterError
 from hom.launch import disk_jitter, hom_launch
-from hom.numerics import Numerics
+from hom.numerics import MAX_DT_PER_KAPPA, Numerics
 from hom.params import DropletParams, ModelParams
 
 
@@ -118,10 +118,24 @@ def point_params(cfg: SweepConfig, point: int) -> ModelParams | DropletParams:
 
 
 
-def run_numerics(cfg: SweepConfig) -> Numerics:
-    """The integration settings of a resolved config's [run] section."""
+def run_numerics(cfg: SweepConfig, point: int) -> Numerics:
+    """The integration settings of a resolved config's point: the [run] section's, with the
+    point's own time step."""
     run = cfg.section("run")
-    return Numerics(dt=run["dt"], history=run["history"], tiers=run["tiers"], tol=run["tol"], bessel=run["bessel"])
+    return Numerics(dt=cfg.points[point]["dt"], history=run["history"], tiers=run["tiers"], tol=run["tol"],
+                    bessel=run["bessel"])
+
+
+def step_notes(cfg: SweepConfig) -> list[str]:
+    """One line naming the points whose time step is coarser than MAX_DT_PER_KAPPA of a
+    droplet's relaxation time kappa, where convergence is not checked (docs/numerics.md)."""
+    coarse = [f"{p['name']} (dt = {p['dt'] / min(p['droplet_kappa']):.2f} kappa)" for p in cfg.points
+              if p["dt"] > MAX_DT_PER_KAPPA * min(p["droplet_kappa"]) * (1 + 1e-12)]
+    if not coarse:
+        return []
+    shown = "; ".join(coarse[:3]) + (f"; and {len(coarse) - 3} more" if len(coarse) > 3 else "")
+    return [f"time step above {MAX_DT_PER_KAPPA:g} kappa at {len(coarse)} point(s), where convergence is unchecked "
+            f"(give those points a finer dt, e.g. hom.numerics.step_for): {shown}"]
 
 
 def early_stop_notes(cfg: SweepConfig) -> list[str]:
@@ -171,11 +185,12 @@ def chunk_launch(cfg: SweepConfig, chunk: Chunk):
     return pos, vel, flips
 
 
-def record_marks(cfg: SweepConfig):
-    """(all record steps, the classifier window's steps, the saved trajectory's steps): absolute
-    step indices from t = 0 (the trajectory's only if output.save_trajectories)."""
+def record_marks(cfg: SweepConfig, point: int):
+    """(all record steps, the classifier window's steps, the saved trajectory's steps) of a
+    point's runs: absolute step indices from t = 0 at the point's time step (the trajectory's
+    only if output.save_trajectories). The times they mark are the same at every point."""
     run, cls, out = cfg.section("run"), cfg.section("classify"), cfg.section("output")
-    dt = run["dt"]
+    dt = cfg.points[point]["dt"]
     n_total = int(round(run["t_end"] / dt))
     every = max(1, int(round(cls["sample_every"] / dt)))
     first = n_total - every * int(math.floor(cls["window"] / (every * dt) + 1e-9))

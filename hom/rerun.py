@@ -28,7 +28,7 @@ def chunk_ensemble(cfg: SweepConfig, chunk: Chunk):
     """An :class:`hom.engine.Ensemble` at t = 0 of a chunk's runs: the same launch, numerics,
     phase and beam splitter as the sweep, for stepping them by hand (films, wavefields)."""
     pos, vel, flips = chunk_launch(cfg, chunk)
-    return Ensemble(point_params(cfg, chunk.point), pos, vel, numerics=run_numerics(cfg),
+    return Ensemble(point_params(cfg, chunk.point), pos, vel, numerics=run_numerics(cfg, chunk.point),
                     device=cfg.section("run")["device"], phase=phase_signs(cfg), split_flip=flips,
                     split_halfwidth=splitter_halfwidth(cfg), noise=chunk_noise(cfg, chunk),
                     noise_key=noise_keys(cfg, chunk))
@@ -58,7 +58,7 @@ def resimulate(ds: xr.Dataset, point: int, tau: int, realisation: int, *, every:
     _one_noise(ds)
     cfg = resolve(config_of(ds)["raw"]).with_overrides(output={"save_trajectories": True, "trajectory_every": every})
     r = run_chunk(cfg.to_json(), Chunk(point, tau, realisation, realisation + 1, angle=angle))
-    times = np.array(record_marks(cfg)[2]) * cfg.section("run")["dt"]
+    times = np.array(record_marks(cfg, point)[2]) * cfg.points[point]["dt"]
     if full:
         return {**r, "times": times}
     pos = r["trajectory_position"][0]
@@ -79,7 +79,7 @@ def wavefield_at(ds: xr.Dataset, point: int, tau: int, realisation: int, *, time
     _one_noise(ds)
     cfg = resolve(config_of(ds)["raw"])
     ens = chunk_ensemble(cfg, Chunk(point, tau, realisation, realisation + 1, angle=angle))
-    ens.advance(int(round(time / cfg.section("run")["dt"])))
+    ens.advance(int(round(time / cfg.points[point]["dt"])))
     p, _, _ = ens.state()
     centre = p[0].mean(axis=0)
     x = centre[0] + np.linspace(-half_width, half_width, n)
@@ -130,7 +130,7 @@ def record_frames(ds, point: int, tau: int, realisation: int, *, angle: int = -1
     _one_noise(ds)
     cfg = resolve(config_of(ds)["raw"])
     run = cfg.section("run")
-    dt = run["dt"]
+    dt = cfg.points[point]["dt"]
     ens = chunk_ensemble(cfg, Chunk(point, tau, realisation, realisation + 1, angle=angle))
     step_every = max(1, int(round(every / dt)))
     n_total = int(round(run["t_end"] / dt))
@@ -164,17 +164,17 @@ def classifier_windows(ds: xr.Dataset, cases):
     stepped in one batch (every trajectory is independent of its batch, so each is the sweep's)."""
     _one_noise(ds)
     cfg = resolve(config_of(ds)["raw"])
-    run = cfg.section("run")
-    _, window, _ = record_marks(cfg)
     cases = [c if len(c) == 4 else (c[0], -1, c[1], c[2]) for c in cases]
     n_drop = 2
-    pos = np.empty((len(cases), n_drop, len(window), 2))
+    samples = len(record_marks(cfg, 0)[1])  # the same at every point: sample_every is a multiple of each dt
+    pos = np.empty((len(cases), n_drop, samples, 2))
     vel = np.empty_like(pos)
     for point in sorted({c[0] for c in cases}):
+        _, window, _ = record_marks(cfg, point)
         rows = [k for k, c in enumerate(cases) if c[0] == point]
         chunks = [Chunk(p, t, r, r + 1, angle=g) for p, g, t, r in (cases[k] for k in rows)]
         pos[rows], vel[rows], _, _ = step_chunks(cfg, chunks, window, early_stop=False)
-    sample_dt = (window[1] - window[0]) * run["dt"]
+        sample_dt = (window[1] - window[0]) * cfg.points[point]["dt"]  # as the sweep's classifier had it
     return pos, vel, sample_dt
 
 

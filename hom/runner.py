@@ -24,7 +24,7 @@ from hom.errors import HomError, ConfigError
 from hom.numerics import CPU_LAUNCH_TRAJECTORIES, GPU_LAUNCH_TRAJECTORIES
 from hom.params import DropletParams
 from hom.plan import (Chunk, chunk_launch, chunk_noise, early_stop_notes, noise_keys, phase_signs, plan_chunks,
-                      point_params, record_marks, run_numerics, splitter_halfwidth)
+                      point_params, record_marks, run_numerics, splitter_halfwidth, step_notes)
 from hom.store import OutputLock, PartStore, assemble, git_commit, load_writer, write_netcdf
 
 
@@ -39,7 +39,8 @@ def step_chunks(cfg: SweepConfig, chunks: list[Chunk], marks: list[int], *, earl
     pos0, vel0, flips = (np.concatenate([launch[k] for launch in launches]) for k in range(3))
     noise = np.concatenate([np.full(c.size, chunk_noise(cfg, c)) for c in chunks])
     keys = np.concatenate([noise_keys(cfg, c) for c in chunks]) if np.any(noise > 0) else None
-    return run_batch(point_params(cfg, chunks[0].point), pos0, vel0, t_end=run["t_end"], numerics=run_numerics(cfg),
+    return run_batch(point_params(cfg, chunks[0].point), pos0, vel0, t_end=run["t_end"],
+                     numerics=run_numerics(cfg, chunks[0].point),
                      marks=marks, device=run["device"], threads=threads, split_flip=flips, early_stop=early_stop,
                      return_decided=True, phase=phase_signs(cfg), split_halfwidth=splitter_halfwidth(cfg),
                      noise=noise, noise_key=keys)
@@ -54,13 +55,13 @@ def run_chunks(config_json: str, chunks: list[Chunk], threads: int | None = None
     if len({c.point for c in chunks}) != 1:
         raise ValueError("run_chunks: the chunks of one launch must share their point")
     run = cfg.section("run")
-    marks, window, traj = record_marks(cfg)
+    marks, window, traj = record_marks(cfg, chunks[0].point)
     pos, vel, status, decided_at = step_chunks(cfg, chunks, marks, early_stop=run["early_stop"], threads=threads)
     unequal = isinstance(point_params(cfg, chunks[0].point), DropletParams)
     index = {m: k for k, m in enumerate(marks)}
     w = [index[m] for m in window]
     t = [index[m] for m in traj]
-    sample_dt = (window[1] - window[0]) * run["dt"]
+    sample_dt = (window[1] - window[0]) * cfg.points[chunks[0].point]["dt"]
     results, start = [], 0
     for c in chunks:
         sl = slice(start, start + c.size)
@@ -166,7 +167,7 @@ def _run_locked(cfg, out, *, workers, client, resume, progress, threads, command
         init_warp(device)  # compiled once, in the main thread, and before the bar: no start-up text inside it
         if progress:
             sys.stderr.write(f"hom: {device_summary(device, threads)}\n")
-    for note in early_stop_notes(cfg):
+    for note in step_notes(cfg) + early_stop_notes(cfg):
         sys.stderr.write(f"hom: {note}\n")
     bar = tqdm(total=total, initial=total - sum(c.size for c in todo), unit="traj", disable=not progress,
                desc=out.name, smoothing=0.1, dynamic_ncols=True, file=sys.stderr)

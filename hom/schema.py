@@ -127,6 +127,8 @@ POINT: dict[str, Key] = {
     "memory": Key(_NUM, None, "1", "(1, 1e6]", "direct: memory M_e", 1.0, 1e6),
     "d_hat_jitter": Key(_NUM, None, "1", "(0, 1]", "direct points: jitter disk diameter / lambda_F "
                         "(default 0.19)", 0.0, 1.0),
+    "dt": Key(_NUM, None, "T_F M_e", _interval(numerics.DT_RANGE, "(]"), _words("dt") + " (default run.dt; "
+              f"a note when it exceeds {numerics.MAX_DT_PER_KAPPA:g} kappa, see the numerics page)", *numerics.DT_RANGE),
 }
 BATH_KEYS = ("d_hat", "diameter_mm", "gamma_ratio", "drag", "a_A", "alpha_model")
 DIRECT_KEYS = ("kappa", "beta", "alpha_hat", "memory")

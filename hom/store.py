@@ -206,8 +206,8 @@ def assemble(cfg: SweepConfig, parts: PartStore, chunks: list[Chunk], *, command
                "status": np.zeros(shape, dtype=np.int8), "decided_at": np.full(shape, np.nan),
                **{k: np.full(shape, np.nan) for k in ("mean_separation", "min_separation", "max_separation")}}
     final = {k: np.full(shape + (2, 2), np.nan) for k in ("final_position", "final_velocity")}
-    _, _, traj = record_marks(cfg)
-    dt = cfg.section("run")["dt"]
+    _, _, traj = record_marks(cfg, 0)
+    dt = cfg.points[0]["dt"]  # the times the steps mark are the same at every point
     if traj:
         final.update({k: np.full(shape + (2, len(traj), 2), np.nan)
                       for k in ("trajectory_position", "trajectory_velocity")})

@@ -83,6 +83,7 @@ POINT_VARIABLES: dict[str, Var] = {
     "memory": Var("memory M_e"),
     "speed": Var("free walking speed V", SPEED),
     "diameter_ratio": Var("droplet 2 diameter / droplet 1 diameter d2/d1"),
+    "dt": Var("time step of the point's runs", TIME),
 }
 
 #: Per-droplet numbers of each point, on (point, droplet) (unequal droplets: docs/model.md 1.1).

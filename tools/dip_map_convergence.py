@@ -1,8 +1,9 @@
 """Numerics across the dip map: the map's corners (smallest and largest diameter at the smallest
-and largest beta of each drag) rerun with the same seeds at dt = 1/32 and tol = 1e-6, against
-data/dip_map.nc. Writes data/dip_map_corners_fine.nc and prints, per corner, the largest
-|P_fine - P_map| over tau and class in units of its error (the two Wilson half-widths added in
-quadrature); exits 1 if any exceeds 2.
+and largest beta of each drag), and the point nearest the map's step rule on its coarse side (the
+largest dt / kappa left at dt = 1/16), rerun with the same seeds at half each point's step and
+tol = 1e-6, against data/dip_map.nc. Writes data/dip_map_corners_fine.nc and prints, per point,
+the largest |P_fine - P_map| over tau and class in units of its error (the two Wilson half-widths
+added in quadrature); exits 1 if any exceeds 2.
 
     python tools/dip_map_convergence.py [--map data/dip_map.nc] [--out data/dip_map_corners_fine.nc]
 """
@@ -17,9 +18,10 @@ import numpy as np
 from hom import sweep
 from hom.analysis import open_sweep, probabilities
 from hom.config import load_preset, resolve
+from hom.numerics import DEFAULT_DT
 
 ROOT = Path(__file__).resolve().parents[1]
-FINE = {"dt": 1.0 / 32.0, "tol": 1e-6}
+FINE_TOL = 1e-6
 
 
 def corner_names(raw) -> list[str]:
@@ -34,26 +36,37 @@ def corner_names(raw) -> list[str]:
     return names
 
 
+def edge_name(cfg) -> str:
+    """The point of the map at dt = 1/16 whose droplet relaxes fastest (largest dt / kappa)."""
+    coarse = [p for p in cfg.points if p["dt"] == DEFAULT_DT]
+    return max(coarse, key=lambda p: p["dt"] / min(p["droplet_kappa"]))["name"]
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--map", type=Path, default=ROOT / "data" / "dip_map.nc")
     ap.add_argument("--out", type=Path, default=ROOT / "data" / "dip_map_corners_fine.nc")
     args = ap.parse_args(argv)
-    raw = copy.deepcopy(load_preset("dip_map").data["raw"])
-    names = corner_names(raw)
+    preset = load_preset("dip_map")
+    raw = copy.deepcopy(preset.data["raw"])
+    names = corner_names(raw) + [edge_name(preset)]
     raw["points"] = [p for p in raw["points"] if p["name"] in names]
-    raw["title"] = "hom: the dip map's corners at dt = 1/32, tol = 1e-6"
-    raw["run"].update(FINE)
+    for p in raw["points"]:
+        p["dt"] = p.get("dt", raw["run"].get("dt", DEFAULT_DT)) / 2.0
+    raw["title"] = "hom: the dip map's corners and its step rule's edge at half their step, tol = 1e-6"
+    raw["run"]["tol"] = FINE_TOL
     fine = open_sweep(sweep.run_sweep(resolve(raw), args.out, resume=True, progress=True))
     coarse = open_sweep(args.map).sel(point=names)
     pf, pc = probabilities(fine), probabilities(coarse)
     sigma = np.sqrt(pf.error ** 2 + pc.error ** 2)
     ratio = (np.abs(pf.probability - pc.probability) / sigma).max(("tau", "outcome_class"))
-    print("| corner | beta | V | largest abs(dP) / sigma | outcomes that differ |")
-    print("|---|---|---|---|---|")
+    print("| point | beta | V | kappa | map dt | largest abs(dP) / sigma | outcomes that differ |")
+    print("|---|---|---|---|---|---|---|")
     for name in names:
         differ = int((fine.outcome.sel(point=name).values != coarse.outcome.sel(point=name).values).sum())
+        step = float(coarse.dt.sel(point=name))
         print(f"| {name} | {float(coarse.beta.sel(point=name)):.2f} | {float(coarse.speed.sel(point=name)):.2f} | "
+              f"{float(coarse.kappa.sel(point=name)):.3f} | 1/{round(1 / step)} | "
               f"{float(ratio.sel(point=name)):.2f} | {differ} of {coarse.outcome.sel(point=name).size} |")
     return 1 if float(ratio.max()) > 2.0 else 0
 

@@ -5,6 +5,8 @@ Both drags of the paper (C = 0.17, 0.33), diameters 0.6 to 1.0 mm in 9 steps, an
 walker covers 2 r_1 by t = 250) to beta = 25 (above the paper's "chasing or uncorrelated"
 beta = 20); the paper's six points A-F are added on their own curves with their own Gamma.
 a_A = 1.7 (the calibration), the growth-rate alpha, the paper's 19 tau, 30 realisations.
+Points whose droplet relaxes faster than 4 steps of 1/16 (kappa < 0.25) get the finer step of
+hom.numerics.step_for: the map's corner check failed at dt = 0.43 kappa.
 
     python tools/make_dip_map.py
 """
@@ -15,6 +17,7 @@ import pathlib
 import numpy as np
 
 from hom.paper import PAPER_POINTS
+from hom.numerics import DEFAULT_DT, step_for
 from hom.params import CALIBRATED_A_A, from_bath
 
 PRESET = pathlib.Path(__file__).resolve().parents[1] / "data" / "presets" / "dip_map.toml"
@@ -34,13 +37,16 @@ def gamma_for_beta(diameter, drag, beta):
 
 
 def point(name, diameter, gamma, drag):
+    gamma = float(f"{gamma:.6g}")  # the preset's digits, so the step is chosen for the point as written
+    dt = step_for(from_bath(diameter_mm=diameter, gamma_ratio=gamma, drag=drag, a_A=CALIBRATED_A_A).params.kappa)
+    step = [f"dt = {dt:g}   # 1/{round(1 / dt)}: kappa < {4 * DEFAULT_DT:g}"] if dt != DEFAULT_DT else []
     return ["[[points]]", f'name = "{name}"', f"diameter_mm = {diameter:g}", f"gamma_ratio = {gamma:.6g}",
-            f"drag = {drag}", f"a_A = {CALIBRATED_A_A}", 'alpha_model = "growth_rate"', ""]
+            f"drag = {drag}", f"a_A = {CALIBRATED_A_A}", 'alpha_model = "growth_rate"', *step, ""]
 
 
 def main():
     betas = np.geomspace(*BETA_RANGE, FORCINGS)
-    lines = [f"# {line}" if line else "#" for line in __doc__.strip().splitlines()[:6]]
+    lines = [f"# {line}" if line else "#" for line in __doc__.strip().splitlines()[:9]]
     lines += ["# Written by tools/make_dip_map.py.", 'title = "hom: the dip map of the bath parameter plane"',
               "seed = 28", ""]
     for drag in DRAGS:

@@ -1,0 +1,96 @@
+"""A time step per point: each point runs at its own dt, recorded in the dataset, and a point's
+runs are the same as in a sweep of that point alone at that step."""
+
+import copy
+
+import numpy as np
+import pytest
+
+import hom.sweep as sweep
+from hom.analysis import open_sweep
+from hom.config import load_preset, resolve
+from hom.errors import ConfigError, ParameterError
+from hom.numerics import DEFAULT_DT, MAX_DT_PER_KAPPA, step_for
+from hom.plan import record_marks, step_notes
+
+#: C = 0.33, d = 0.6 mm, beta = 25 of the dip map: kappa = 0.145, where dt = 1/16 failed its check.
+FAST = {"name": "fast", "diameter_mm": 0.6, "gamma_ratio": 0.965116, "drag": 0.33, "a_A": 1.7}
+
+
+def _raw(points, **run):
+    raw = copy.deepcopy(load_preset("tiny").data["raw"])
+    raw["points"] = points
+    raw["run"].update(run)
+    raw["output"].update(save_trajectories=True, trajectory_every=1.0)
+    return raw
+
+
+def test_step_for_halves_until_a_quarter_of_kappa():
+    assert step_for(1.0) == DEFAULT_DT
+    assert step_for(0.25) == DEFAULT_DT  # exactly a quarter: kept
+    assert step_for(0.145) == 1.0 / 32.0
+    assert step_for(0.1) == 1.0 / 64.0  # 1/32 = 0.31 kappa
+    for kappa in (0.01, 0.07, 0.3, 2.0):
+        dt = step_for(kappa)
+        assert dt <= MAX_DT_PER_KAPPA * kappa and (dt == DEFAULT_DT or 2 * dt > MAX_DT_PER_KAPPA * kappa)
+        assert (DEFAULT_DT / dt) == round(DEFAULT_DT / dt)
+    with pytest.raises(ParameterError, match="kappa"):
+        step_for(0.0)
+
+
+def test_point_dt_defaults_to_run_dt_and_must_divide_the_schedule():
+    cfg = resolve(_raw([{"name": "C", "diameter_mm": 0.6, "gamma_ratio": 0.88}, dict(FAST, dt=1 / 32)]))
+    assert [p["dt"] for p in cfg.points] == [DEFAULT_DT, 1 / 32]
+    with pytest.raises(ConfigError, match=r"run.t_end = 12 is not allowed; allowed: a positive multiple of "
+                                          r"points\[1\].dt \(fast\) = 0.07"):
+        resolve(_raw([{"name": "C", "diameter_mm": 0.6, "gamma_ratio": 0.88}, dict(FAST, dt=0.07)]))
+    with pytest.raises(ConfigError, match=r"points\[0\].dt = 0.6 is out of range; allowed \(0, 0.5\]"):
+        resolve(_raw([dict(FAST, dt=0.6)]))
+
+
+def test_coarse_step_gets_a_note_and_the_refined_one_none():
+    coarse = resolve(_raw([FAST]))
+    (note,) = step_notes(coarse)
+    assert "1 point(s)" in note and "fast (dt = 0.43 kappa)" in note
+    assert step_notes(resolve(_raw([dict(FAST, dt=step_for(coarse.points[0]["kappa"]))]))) == []
+
+
+def test_record_marks_mark_the_same_times_at_every_step():
+    cfg = resolve(_raw([{"name": "C", "diameter_mm": 0.6, "gamma_ratio": 0.88}, dict(FAST, dt=1 / 64)]))
+    for name in range(3):
+        coarse, fine = (np.array(m[name]) * cfg.points[k]["dt"] for k, m in
+                        enumerate((record_marks(cfg, 0), record_marks(cfg, 1))))
+        np.testing.assert_array_equal(coarse, fine)
+
+
+@pytest.fixture(scope="module")
+def mixed(tmp_path_factory):
+    """C at 1/16 and the fast point at 1/32 in one sweep, and each alone at its step and the other."""
+    tmp = tmp_path_factory.mktemp("point_dt")
+    c = {"name": "C", "diameter_mm": 0.6, "gamma_ratio": 0.88}
+    runs = {"mixed": _raw([c, dict(FAST, dt=1 / 32)]), "c": _raw([c]),
+            "fast_32": _raw([FAST], dt=1 / 32), "fast_16": _raw([FAST])}
+    return {k: open_sweep(sweep.run_sweep(resolve(raw), tmp / f"{k}.nc", progress=False)) for k, raw in runs.items()}
+
+
+def test_each_point_runs_at_its_own_step(mixed):
+    ds = mixed["mixed"]
+    np.testing.assert_array_equal(ds.dt.values, [1 / 16, 1 / 32])
+    assert ds.dt.attrs["units"] == "1" and ds.dt.attrs["model_unit"] == "T_F M_e"
+    for var in ("x", "y", "x_final", "vy_final", "outcome"):
+        np.testing.assert_array_equal(ds[var].sel(point="fast").values, mixed["fast_32"][var].isel(point=0).values)
+        np.testing.assert_array_equal(ds[var].sel(point="C").values, mixed["c"][var].isel(point=0).values)
+    # the step matters: the same runs at 1/16 end elsewhere
+    moved = np.abs(ds.x_final.sel(point="fast").values - mixed["fast_16"].x_final.isel(point=0).values)
+    assert moved.max() > 1e-6
+    np.testing.assert_allclose(ds.time.values, np.arange(13.0))
+
+
+def test_a_rerun_steps_a_point_at_its_own_step(mixed):
+    from hom.rerun import resimulate
+
+    ds = mixed["mixed"]
+    point = int(np.flatnonzero(ds.point_name.values == "fast")[0])
+    x, y, times = resimulate(ds, point, 1, 0, every=1.0)
+    np.testing.assert_allclose(times, ds.time.values)
+    np.testing.assert_allclose(x, ds.x.isel(point=point, tau=1, realisation=0).values, rtol=0, atol=1e-12)
