@@ -24,7 +24,7 @@
 # %% tags=["parameters"]
 WITHOUT = "../data/paper.nc"
 WITH = "../data/splitter.nc"
-REGENERATE = False  # True: (re)run the full-scale sweeps first (resumable; see README for times)
+REGENERATE = False  # True: (re)run the full-scale sweeps first (resumable; times in docs/results.md)
 POINT = "C"
 FIGURE = None
 

@@ -26,7 +26,7 @@ IN_PHASE = "../data/paper.nc"
 OUT_OF_PHASE = "../data/out_of_phase.nc"
 ANGLES = "../data/angles.nc"
 GIF = "../data/figures/animations/orbit_large.gif"  # a film to show inline, if present
-REGENERATE = False  # True: (re)run the full-scale sweeps first (resumable; see README for times)
+REGENERATE = False  # True: (re)run the full-scale sweeps first (resumable; times in docs/results.md)
 FIGURES = None  # a folder to save the figures in
 
 

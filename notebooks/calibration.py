@@ -34,7 +34,7 @@
 # %% tags=["parameters"]
 DATASET = "../data/calibration.nc"  # coarse pass
 FINE = "../data/calibration_final.nc"  # finalists
-REGENERATE = False  # True: (re)run the full-scale sweeps first (resumable; see README for times)
+REGENERATE = False  # True: (re)run the full-scale sweeps first (resumable; times in docs/results.md)
 FIGURES = None  # a folder to save the figures in
 
 

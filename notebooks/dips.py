@@ -23,7 +23,7 @@
 
 # %% tags=["parameters"]
 DATASET = "../data/paper.nc"  # made by: python -m hom.sweep --preset paper --out data/paper.nc
-REGENERATE = False  # True: (re)run the full-scale sweeps first (resumable; see README for times)
+REGENERATE = False  # True: (re)run the full-scale sweeps first (resumable; times in docs/results.md)
 FIGURE = None  # e.g. "../data/figures/dips.png" to save the figure
 
 

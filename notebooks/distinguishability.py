@@ -28,7 +28,7 @@
 DATASET = "../data/distinguishability.nc"
 OUT_OF_PHASE = "../data/out_of_phase.nc"
 LETTERS = ["C", "F"]
-REGENERATE = False  # True: (re)run the full-scale sweep first (resumable; see README for times)
+REGENERATE = False  # True: (re)run the full-scale sweep first (resumable; times in docs/results.md)
 
 # %%
 if REGENERATE:

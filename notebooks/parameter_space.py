@@ -25,7 +25,7 @@
 # %% tags=["parameters"]
 SWEEPS = ["../data/parameter_space.nc", "../data/paper.nc"]
 PARALLEL = "../data/parallel.nc"
-REGENERATE = False  # True: (re)run the full-scale sweeps first (resumable; see README for times)
+REGENERATE = False  # True: (re)run the full-scale sweeps first (resumable; times in docs/results.md)
 FIGURE = None
 
 

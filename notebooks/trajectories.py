@@ -22,7 +22,7 @@
 
 # %% tags=["parameters"]
 DATASETS = ["../data/paper.nc", "../data/parameter_space.nc"]  # sweeps to take examples from
-REGENERATE = False  # True: (re)run the full-scale sweeps first (resumable; see README for times)
+REGENERATE = False  # True: (re)run the full-scale sweeps first (resumable; times in docs/results.md)
 EVERY = 0.5  # trajectory sampling [T_F M_e]
 WAVE_TIME = None  # time of the wavefield snapshot [T_F M_e]; None: the run's end
 FIGURE = None
