@@ -82,7 +82,7 @@ def dip_map_figure(table: xr.Dataset, *, axes: str = "bath"):
     the paper's (kappa, beta) plane, beta on a log axis, to lay over its parameter-space figure."""
     x, y = ("diameter_mm", "gamma_ratio") if axes == "bath" else ("kappa", "beta")
     drags = sorted({float(c) for c in table.drag.values})
-    fig, grid = plt.subplots(len(drags), 3, figsize=(12.9, 3.6 * len(drags)), squeeze=False)
+    fig, grid = plt.subplots(len(drags), 3, figsize=(13.6, 3.6 * len(drags)), squeeze=False)
     for row, drag in enumerate(drags):
         on = np.isclose(table.drag.values, drag)
         sub = table.isel(point=np.flatnonzero(on))
@@ -99,7 +99,7 @@ def dip_map_figure(table: xr.Dataset, *, axes: str = "bath"):
         ax.scatter(xs, ys, c=colours, s=40, marker="s")
         for name, colour in FAMILY_COLOUR.items():
             ax.scatter([], [], c=colour, marker="s", label=name)
-        ax.legend(fontsize=6.5, loc="upper left" if axes == "bath" else "upper right", framealpha=0.8)
+        ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.02, 0.5), frameon=False)  # off the points
         for col, what in enumerate(("visibility", "dips", "family of the deepest dip")):
             ax = grid[row, col]
             _mark_paper_points(ax, table, x, y, drag)
