@@ -5,7 +5,12 @@ tol = 1e-6, against data/dip_map.nc. Writes data/dip_map_corners_fine.nc and pri
 the largest |P_fine - P_map| over tau and class in units of its error (the two Wilson half-widths
 added in quadrature); exits 1 if any exceeds 2.
 
-    python tools/dip_map_convergence.py [--map data/dip_map.nc] [--out data/dip_map_corners_fine.nc]
+With --floor the same points are rerun at the map's own step and tolerance with the exact Bessel
+functions instead of the table (a force change of ~1e-9, no change of the numerics' order): what
+that statistic reads when nothing but rounding moves the chaotic encounters
+(data/dip_map_corners_floor.nc).
+
+    python tools/dip_map_convergence.py [--map data/dip_map.nc] [--out data/dip_map_corners_fine.nc] [--floor]
 """
 
 import argparse
@@ -45,16 +50,22 @@ def edge_name(cfg) -> str:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--map", type=Path, default=ROOT / "data" / "dip_map.nc")
-    ap.add_argument("--out", type=Path, default=ROOT / "data" / "dip_map_corners_fine.nc")
+    ap.add_argument("--out", type=Path, default=None)
+    ap.add_argument("--floor", action="store_true", help="rerun at the map's numerics with exact Bessel functions")
     args = ap.parse_args(argv)
+    args.out = args.out or ROOT / "data" / ("dip_map_corners_floor.nc" if args.floor else "dip_map_corners_fine.nc")
     preset = load_preset("dip_map")
     raw = copy.deepcopy(preset.data["raw"])
     names = corner_names(raw) + [edge_name(preset)]
     raw["points"] = [p for p in raw["points"] if p["name"] in names]
-    for p in raw["points"]:
-        p["dt"] = p.get("dt", raw["run"].get("dt", DEFAULT_DT)) / 2.0
-    raw["title"] = "hom: the dip map's corners and its step rule's edge at half their step, tol = 1e-6"
-    raw["run"]["tol"] = FINE_TOL
+    if args.floor:
+        raw["title"] = "hom: the dip map's corners and its step rule's edge with exact Bessel functions"
+        raw["run"]["bessel"] = "exact"
+    else:
+        for p in raw["points"]:
+            p["dt"] = p.get("dt", raw["run"].get("dt", DEFAULT_DT)) / 2.0
+        raw["title"] = "hom: the dip map's corners and its step rule's edge at half their step, tol = 1e-6"
+        raw["run"]["tol"] = FINE_TOL
     fine = open_sweep(sweep.run_sweep(resolve(raw), args.out, resume=True, progress=True))
     coarse = open_sweep(args.map).sel(point=names)
     pf, pc = probabilities(fine), probabilities(coarse)
