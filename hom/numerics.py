@@ -18,10 +18,10 @@ from hom.quadrature import HistoryPlan, auto_tiers, history_plan
 
 #: Converged for class probabilities (docs/numerics.md, data/convergence): halving it changes none.
 DEFAULT_DT = 1.0 / 16.0
-#: Largest time step per droplet relaxation time kappa the class probabilities are checked
-#: converged at: the dip map's corners held within 2 sigma up to dt = 0.27 kappa and failed at
-#: 0.43 kappa (docs/numerics.md). A point with a coarser step gets a note, and the dip map's
-#: points use :func:`step_for`.
+#: Time step per droplet relaxation time kappa above which a sweep names the point: at dt = 0.43
+#: kappa halving the step moved the dip map's classes by 2.5 sigma. A floor, not a proof of
+#: convergence: at 0.2-0.25 kappa halving still moved them by 2.0-2.3 sigma (docs/beyond.md,
+#: "Numerics across the map"). The dip map's points use :func:`step_for`.
 MAX_DT_PER_KAPPA = 0.25
 #: History quadrature: "auto" (tiers from the tolerance) or "brute" (every step).
 DEFAULT_TIERS = "auto"

@@ -128,14 +128,14 @@ def run_numerics(cfg: SweepConfig, point: int) -> Numerics:
 
 def step_notes(cfg: SweepConfig) -> list[str]:
     """One line naming the points whose time step is coarser than MAX_DT_PER_KAPPA of a
-    droplet's relaxation time kappa, where convergence is not checked (docs/numerics.md)."""
+    droplet's relaxation time kappa, where the step is known to move the classes (docs/numerics.md)."""
     coarse = [f"{p['name']} (dt = {p['dt'] / min(p['droplet_kappa']):.2f} kappa)" for p in cfg.points
               if p["dt"] > MAX_DT_PER_KAPPA * min(p["droplet_kappa"]) * (1 + 1e-12)]
     if not coarse:
         return []
     shown = "; ".join(coarse[:3]) + (f"; and {len(coarse) - 3} more" if len(coarse) > 3 else "")
-    return [f"time step above {MAX_DT_PER_KAPPA:g} kappa at {len(coarse)} point(s), where convergence is unchecked "
-            f"(give those points a finer dt, e.g. hom.numerics.step_for): {shown}"]
+    return [f"time step above {MAX_DT_PER_KAPPA:g} kappa at {len(coarse)} point(s), coarser than where halving it "
+            f"moved the dip map's classes by over 2 sigma (give them a finer dt, e.g. hom.numerics.step_for): {shown}"]
 
 
 def early_stop_notes(cfg: SweepConfig) -> list[str]:

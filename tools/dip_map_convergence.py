@@ -47,6 +47,20 @@ def edge_name(cfg) -> str:
     return max(coarse, key=lambda p: p["dt"] / min(p["droplet_kappa"]))["name"]
 
 
+def largest_paired_z(a: np.ndarray, b: np.ndarray) -> float:
+    """Largest |c - n| / sqrt(c + n) over tau and class of two paired runs' outcomes [tau,
+    realisation]: c runs enter a class, n leave it (McNemar's statistic; about N(0, 1) per
+    comparison when the changed runs move at random). A diagnostic beside the issue's rule."""
+    worst = 0.0
+    for code in np.union1d(a, b):
+        enter = ((b == code) & (a != code)).sum(axis=1)
+        leave = ((a == code) & (b != code)).sum(axis=1)
+        moved = enter + leave
+        z = np.abs(enter - leave)[moved > 0] / np.sqrt(moved[moved > 0])
+        worst = max(worst, float(z.max(initial=0.0)))
+    return worst
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--map", type=Path, default=ROOT / "data" / "dip_map.nc")
@@ -71,14 +85,15 @@ def main(argv=None) -> int:
     pf, pc = probabilities(fine), probabilities(coarse)
     sigma = np.sqrt(pf.error ** 2 + pc.error ** 2)
     ratio = (np.abs(pf.probability - pc.probability) / sigma).max(("tau", "outcome_class"))
-    print("| point | beta | V | kappa | map dt | largest abs(dP) / sigma | outcomes that differ |")
-    print("|---|---|---|---|---|---|---|")
+    print("| point | beta | V | kappa | map dt | largest abs(dP) / sigma | outcomes that differ | largest paired z |")
+    print("|---|---|---|---|---|---|---|---|")
     for name in names:
         differ = int((fine.outcome.sel(point=name).values != coarse.outcome.sel(point=name).values).sum())
         step = float(coarse.dt.sel(point=name))
         print(f"| {name} | {float(coarse.beta.sel(point=name)):.2f} | {float(coarse.speed.sel(point=name)):.2f} | "
               f"{float(coarse.kappa.sel(point=name)):.3f} | 1/{round(1 / step)} | "
-              f"{float(ratio.sel(point=name)):.2f} | {differ} of {coarse.outcome.sel(point=name).size} |")
+              f"{float(ratio.sel(point=name)):.2f} | {differ} of {coarse.outcome.sel(point=name).size} | "
+              f"{largest_paired_z(coarse.outcome.sel(point=name).values, fine.outcome.sel(point=name).values):.2f} |")
     return 1 if float(ratio.max()) > 2.0 else 0
 
 
