@@ -62,7 +62,9 @@ def test_resume_with_another_config_is_refused(tmp_path):
 def test_sigint_exits_130_with_one_line(tmp_path):
     cfg = tmp_path / "slow.toml"
     cfg.write_text((ROOT / "data/presets/tiny.toml").read_text()
-                   .replace("realisations = 2", "realisations = 60").replace("t_end = 12.0", "t_end = 40.0"))
+                   .replace("realisations = 2", "realisations = 60").replace("t_end = 12.0", "t_end = 40.0")
+                   # one chunk per launch, so the first stored part leaves over a hundred launches to interrupt
+                   .replace("dt = 0.0625", "dt = 0.0625\nlaunch_trajectories = 1"))
     out = tmp_path / "s.nc"
     proc = subprocess.Popen([sys.executable, "-m", "hom.sweep", str(cfg), "--out", str(out), "--quiet"], cwd=ROOT,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
