@@ -8,9 +8,11 @@ added in quadrature); exits 1 if any exceeds 2.
 With --floor the same points are rerun at the map's own step and tolerance with the exact Bessel
 functions instead of the table (a force change of ~1e-9, no change of the numerics' order): what
 that statistic reads when nothing but rounding moves the chaotic encounters
-(data/dip_map_corners_floor.nc).
+(data/dip_map_corners_floor.nc). With --other-seed they are rerun at the map's numerics with the
+next seed: independent launches, what the statistic reads between two samples of the same
+distribution (data/dip_map_corners_seed.nc).
 
-    python tools/dip_map_convergence.py [--map data/dip_map.nc] [--out data/dip_map_corners_fine.nc] [--floor]
+    python tools/dip_map_convergence.py [--map data/dip_map.nc] [--out data/dip_map_corners_fine.nc] [--floor | --other-seed]
 """
 
 import argparse
@@ -65,14 +67,20 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--map", type=Path, default=ROOT / "data" / "dip_map.nc")
     ap.add_argument("--out", type=Path, default=None)
-    ap.add_argument("--floor", action="store_true", help="rerun at the map's numerics with exact Bessel functions")
+    mode = ap.add_mutually_exclusive_group()
+    mode.add_argument("--floor", action="store_true", help="rerun at the map's numerics with exact Bessel functions")
+    mode.add_argument("--other-seed", action="store_true", help="rerun at the map's numerics with the next seed")
     args = ap.parse_args(argv)
-    args.out = args.out or ROOT / "data" / ("dip_map_corners_floor.nc" if args.floor else "dip_map_corners_fine.nc")
+    stem = "floor" if args.floor else "seed" if args.other_seed else "fine"
+    args.out = args.out or ROOT / "data" / f"dip_map_corners_{stem}.nc"
     preset = load_preset("dip_map")
     raw = copy.deepcopy(preset.data["raw"])
     names = corner_names(raw) + [edge_name(preset)]
     raw["points"] = [p for p in raw["points"] if p["name"] in names]
-    if args.floor:
+    if args.other_seed:
+        raw["title"] = "hom: the dip map's corners and its step rule's edge with the next seed"
+        raw["seed"] = raw.get("seed", 1) + 1
+    elif args.floor:
         raw["title"] = "hom: the dip map's corners and its step rule's edge with exact Bessel functions"
         raw["run"]["bessel"] = "exact"
     else:
