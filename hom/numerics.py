@@ -20,8 +20,9 @@ from hom.quadrature import HistoryPlan, auto_tiers, history_plan
 DEFAULT_DT = 1.0 / 16.0
 #: Time step per droplet relaxation time kappa above which a sweep names the point: at dt = 0.43
 #: kappa halving the step moved the dip map's classes by 2.5 sigma. A floor, not a proof of
-#: convergence: at 0.2-0.25 kappa halving still moved them by 2.0-2.3 sigma (docs/beyond.md,
-#: "Numerics across the map"). The dip map's points use :func:`step_for`.
+#: convergence: at 0.2-0.25 kappa halving still moved them by 2.0-2.3 sigma, as much as two
+#: independent samples differ there (docs/beyond.md, "Numerics across the map"). The dip map's
+#: points use :func:`step_for`.
 MAX_DT_PER_KAPPA = 0.25
 #: History quadrature: "auto" (tiers from the tolerance) or "brute" (every step).
 DEFAULT_TIERS = "auto"

@@ -21,8 +21,8 @@
 # forcings Γ/Γ_F from β = 3 to β = 25, with A–F on their own curves; 19 τ, 30 realisations each.
 # The 25 points whose droplet relaxes fastest (κ < 0.25) run at dt = 1/32, the others at 1/16
 # (the dataset's coordinate `dt`; the numerics page has why). Halving the step still moves their
-# classes by 2.0-2.3 sigma (docs, "Numerics across the map"): at C = 0.33, beta >~ 10, small
-# diameters, the classes are provisional.
+# classes by 2.0-2.3 sigma, as much as two independent samples differ there (docs, "Numerics
+# across the map"): at C = 0.33, beta >~ 10, small diameters, the classes are provisional.
 # For every point: its dips with bootstrap errors (`hom.dips`), the visibility of the most
 # visible one, how many there are, and which family of classes fills it.
 
