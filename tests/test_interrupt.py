@@ -66,8 +66,11 @@ def test_sigint_exits_130_with_one_line(tmp_path):
                    # one chunk per launch, so the first stored part leaves over a hundred launches to interrupt
                    .replace("dt = 0.0625", "dt = 0.0625\nlaunch_trajectories = 1"))
     out = tmp_path / "s.nc"
+    # A job started in the background (cmd &) inherits SIGINT ignored, and Python then installs no
+    # KeyboardInterrupt handler: the child gets the default disposition, as at a terminal.
     proc = subprocess.Popen([sys.executable, "-m", "hom.sweep", str(cfg), "--out", str(out), "--quiet"], cwd=ROOT,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     parts = Path(str(out) + ".parts")
     deadline = time.time() + 120
     while time.time() < deadline and not any(parts.glob("*.npz")) and proc.poll() is None:
