@@ -129,8 +129,8 @@ def run_numerics(cfg: SweepConfig, point: int) -> Numerics:
 def step_notes(cfg: SweepConfig) -> list[str]:
     """One line naming the points whose time step is coarser than MAX_DT_PER_KAPPA of a
     droplet's relaxation time kappa, where the step is known to move the classes (docs/numerics.md)."""
-    coarse = [f"{p['name']} (dt = {p['dt'] / min(p['droplet_kappa']):.2f} kappa)" for p in cfg.points
-              if p["dt"] > MAX_DT_PER_KAPPA * min(p["droplet_kappa"]) * (1 + 1e-12)]
+    per_kappa = [(p["name"], p["dt"] / min(p["droplet_kappa"])) for p in cfg.points]  # the faster droplet's
+    coarse = [f"{name} (dt = {r:.2f} kappa)" for name, r in per_kappa if r > MAX_DT_PER_KAPPA * (1 + 1e-12)]
     if not coarse:
         return []
     shown = "; ".join(coarse[:3]) + (f"; and {len(coarse) - 3} more" if len(coarse) > 3 else "")

@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from hom import sweep
-from hom.analysis import open_sweep, probabilities
+from hom.analysis import compare_sweeps, open_sweep
 from hom.config import load_preset, resolve
 from hom.numerics import DEFAULT_DT
 
@@ -89,20 +89,24 @@ def main(argv=None) -> int:
         raw["title"] = "hom: the dip map's corners and its step rule's edge at half their step, tol = 1e-6"
         raw["run"]["tol"] = FINE_TOL
     fine = open_sweep(sweep.run_sweep(resolve(raw), args.out, resume=True, progress=True))
-    coarse = open_sweep(args.map).sel(point=names)
-    pf, pc = probabilities(fine), probabilities(coarse)
-    sigma = np.sqrt(pf.error ** 2 + pc.error ** 2)
-    ratio = (np.abs(pf.probability - pc.probability) / sigma).max(("tau", "outcome_class"))
+    worst = report(open_sweep(args.map), fine, names)
+    return 1 if worst > 2.0 else 0
+
+
+def report(dip_map, rerun, names: list[str]) -> float:
+    """Print the table of the rerun against the map's same points, in the order of ``names``;
+    returns the largest abs(dP) / sigma."""
+    coarse = dip_map.sel(point=list(rerun.point_name.values))  # compare_sweeps pairs points by position
+    per_point = compare_sweeps(coarse, rerun)["per_point"]
     print("| point | beta | V | kappa | map dt | largest abs(dP) / sigma | outcomes that differ | largest paired z |")
     print("|---|---|---|---|---|---|---|---|")
     for name in names:
-        differ = int((fine.outcome.sel(point=name).values != coarse.outcome.sel(point=name).values).sum())
-        step = float(coarse.dt.sel(point=name))
-        print(f"| {name} | {float(coarse.beta.sel(point=name)):.2f} | {float(coarse.speed.sel(point=name)):.2f} | "
-              f"{float(coarse.kappa.sel(point=name)):.3f} | 1/{round(1 / step)} | "
-              f"{float(ratio.sel(point=name)):.2f} | {differ} of {coarse.outcome.sel(point=name).size} | "
-              f"{largest_paired_z(coarse.outcome.sel(point=name).values, fine.outcome.sel(point=name).values):.2f} |")
-    return 1 if float(ratio.max()) > 2.0 else 0
+        here, stats = coarse.sel(point=name), per_point[name]
+        print(f"| {name} | {float(here.beta):.2f} | {float(here.speed):.2f} | {float(here.kappa):.3f} | "
+              f"1/{round(1 / float(here.dt))} | {stats['max_dp_over_sigma']:.2f} | "
+              f"{stats['outcomes_differ']} of {here.outcome.size} | "
+              f"{largest_paired_z(here.outcome.values, rerun.outcome.sel(point=name).values):.2f} |")
+    return max(stats["max_dp_over_sigma"] for stats in per_point.values())
 
 
 if __name__ == "__main__":
