@@ -18,7 +18,7 @@ from hom.errors import DatasetError
 from hom.store import config_of, open_sweep
 
 __all__ = ["open_sweep", "config_of", "probabilities", "find_dips", "dip_table", "dip_line", "classes_seen", "representatives",
-           "compare_sweeps", "summary_text", "comoving_offsets", "unbinding_grid", "wilson_interval"]
+           "compare_sweeps", "paired_shift", "summary_text", "comoving_offsets", "unbinding_grid", "wilson_interval"]
 
 CLASSES = [o.label for o in Outcome]
 
@@ -192,6 +192,56 @@ def compare_sweeps(a: xr.Dataset, b: xr.Dataset) -> dict:
         out["per_point"][str(name)] = {"outcomes_differ": int(differ[k].sum()), "max_abs_dp": float(dp.isel(point=k).max()),
                                        "max_dp_over_sigma": worst(ratio.isel(point=k))}
     return out
+
+
+
+def paired_shift(a: xr.Dataset, b: xr.Dataset, *, reference_realisations: int, z: float = 2.0) -> xr.Dataset:
+    """How far a change (sweep a -> sweep b, same config and seeds but for the change) moves each
+    class probability, estimated from the paired runs, against the error a sweep of
+    ``reference_realisations`` per tau reports.
+
+    Only pairs classified in both count (n). Per (point[, angle, noise], tau, class): ``change`` =
+    P_b - P_a; ``paired_error``, its 1 sigma standard error from the runs that enter (e) and
+    leave (l) the class, sqrt(e + l - (e - l)^2 / n) / n (the paired, McNemar-type variance: runs
+    that do not change cancel); ``bound`` = z sqrt(w(P_a)^2 + w(P_b)^2), w being the Wilson
+    half-width at ``reference_realisations`` (the errors :func:`compare_sweeps` adds, as two sweeps
+    of that size would report them); ``within`` = |change| <= bound. All dimensionless.
+    """
+    dims = [d for d in ("point", *SCAN_DIMS, "tau", "realisation") if d in a.outcome.dims]
+    oa, ob = a.outcome.transpose(*dims), b.outcome.transpose(*dims)
+    if oa.shape != ob.shape:
+        raise DatasetError(f"paired sweeps must have the same shape; got {oa.shape} and {ob.shape}")
+    both = (oa.values >= 0) & (ob.values >= 0)
+    n = both.sum(axis=-1)
+    shift, error, bound = [], [], []
+    with np.errstate(invalid="ignore", divide="ignore"):
+        for o in Outcome:
+            in_a, in_b = both & (oa.values == o.value), both & (ob.values == o.value)
+            enter, leave = (in_b & ~in_a).sum(axis=-1), (in_a & ~in_b).sum(axis=-1)
+            pa, pb = in_a.sum(axis=-1) / n, in_b.sum(axis=-1) / n
+            shift.append(pb - pa)
+            error.append(np.sqrt(enter + leave - (enter - leave) ** 2 / n) / n)
+            m = reference_realisations
+            bound.append(z * np.hypot(wilson_half_width(m * pa, m), wilson_half_width(m * pb, m)))
+    out_dims = (*dims[:-1], "outcome_class")
+    coords = {d: a[d] for d in dims[:-1]} | {"outcome_class": CLASSES}
+    if "point_name" in a.coords:
+        coords["point_name"] = a.point_name
+
+    def var(values, long_name):
+        return xr.DataArray(np.moveaxis(np.asarray(values), 0, -1), dims=out_dims,
+                            attrs={"long_name": long_name, "units": "1"})
+
+    shift, error, bound = np.asarray(shift), np.asarray(error), np.asarray(bound)
+    return xr.Dataset(
+        {
+            "change": var(shift, "change of the class probability, P_b - P_a"),
+            "paired_error": var(error, "standard error of the change from the paired runs (1 sigma)"),
+            "bound": var(bound, f"{z:g} sigma of the two probabilities at {reference_realisations} realisations"),
+            "within": var(np.abs(shift) <= bound, "change within the bound (1 true, 0 false)"),
+        },
+        coords=coords,
+    )
 
 
 #: The share of a run's saved trajectory read by :func:`comoving_offsets`.

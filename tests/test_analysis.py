@@ -187,3 +187,30 @@ def test_the_line_a_sweep_prints_runs_as_printed(tmp_path, capsys):
                          capture_output=True, text=True, cwd=tmp_path)
     assert run.returncode == 0, run.stderr
     assert float(run.stdout) == 2.0  # one point, two tau: the classes of each tau add up to 1
+
+
+def test_paired_shift_counts_moved_runs_against_the_reference_error():
+    from hom.analysis import paired_shift
+
+    a = np.full((1, 2, 20), Outcome.UNCORRELATED, dtype=np.int8)
+    a[0, 0, :6] = Outcome.ORBIT_SMALL
+    b = a.copy()
+    b[0, 0, 0:3] = Outcome.UNCORRELATED  # 3 runs leave orbit_small ...
+    b[0, 0, 10] = Outcome.ORBIT_SMALL  # ... 1 enters: P 0.30 -> 0.20
+    b[0, 1, 5] = -1  # unclassified in one sweep: the pair does not count
+    s = paired_shift(_synthetic_sweep(a), _synthetic_sweep(b), reference_realisations=30)
+    cell = s.sel(outcome_class="orbit_small").isel(point=0, tau=0)
+    assert float(cell.change) == pytest.approx(-0.1)
+    # McNemar-type variance: (e + l - (e - l)^2 / n) / n^2 with e = 1, l = 3, n = 20
+    assert float(cell.paired_error) == pytest.approx(np.sqrt(4 - 4 / 20) / 20)
+
+    def wilson(p, m):
+        return np.sqrt(p * (1 - p) / m + 1 / (4 * m * m)) / (1 + 1 / m)
+
+    assert float(cell.bound) == pytest.approx(2 * np.hypot(wilson(0.3, 30), wilson(0.2, 30)))
+    assert bool(cell.within)  # 0.1 < 2 sqrt(0.082^2 + 0.072^2)
+    untouched = s.sel(outcome_class="uncorrelated").isel(point=0, tau=1)
+    assert float(untouched.change) == 0.0 and float(untouched.paired_error) == 0.0
+    assert s.change.dims == ("point", "tau", "outcome_class") and s.change.attrs["units"] == "1"
+    tight = paired_shift(_synthetic_sweep(a), _synthetic_sweep(b), reference_realisations=3000)
+    assert not bool(tight.within.sel(outcome_class="orbit_small").isel(point=0, tau=0))

@@ -12,7 +12,21 @@ that statistic reads when nothing but rounding moves the chaotic encounters
 next seed: independent launches, what the statistic reads between two samples of the same
 distribution (data/dip_map_corners_seed.nc).
 
-    python tools/dip_map_convergence.py [--map data/dip_map.nc] [--out data/dip_map_corners_fine.nc] [--floor | --other-seed]
+With --bias, the decision rule for the step at these points (set before its runs, because the
+rule above fails two independent samples of the same numerics at the chaotic high-beta points:
+the largest of ~100 comparisons of two 30-run samples passes 2 sigma by chance alone): both the
+map's numerics and the fine ones (half the step, tol = 1e-6) are rerun with BIAS_REALISATIONS =
+120 realisations per tau, the map's seeds (realisations 0-29 are the map's own runs), paired run
+by run (data/dip_map_corners_bias_map.nc, data/dip_map_corners_bias_fine.nc). The step's effect
+on each probability, dP = P_fine - P_map over the 120 pairs, is then measured with a paired
+standard error of at most ~0.84 sigma_30 (from the discordance of the 30-run checks), and a
+point passes when abs(dP) <= 2 sqrt(sigma_30(P_map)^2 + sigma_30(P_fine)^2) at every tau and
+class: the issue's 2 sigma, with the errors the two probabilities have at the map's 30
+realisations (sigma_30: their Wilson half-widths; hom.analysis.paired_shift). The bound is then
+at least ~3.4 paired standard errors. A point that fails has its step halved in the preset.
+Exits 1 if any point fails.
+
+    python tools/dip_map_convergence.py [--map data/dip_map.nc] [--out data/dip_map_corners_fine.nc] [--floor | --other-seed | --bias]
 """
 
 import argparse
@@ -23,12 +37,13 @@ from pathlib import Path
 import numpy as np
 
 from hom import sweep
-from hom.analysis import compare_sweeps, open_sweep
+from hom.analysis import compare_sweeps, open_sweep, paired_shift
 from hom.config import load_preset, resolve
 from hom.numerics import DEFAULT_DT
 
 ROOT = Path(__file__).resolve().parents[1]
 FINE_TOL = 1e-6
+BIAS_REALISATIONS = 120
 
 
 def corner_names(raw) -> list[str]:
@@ -70,13 +85,14 @@ def main(argv=None) -> int:
     mode = ap.add_mutually_exclusive_group()
     mode.add_argument("--floor", action="store_true", help="rerun at the map's numerics with exact Bessel functions")
     mode.add_argument("--other-seed", action="store_true", help="rerun at the map's numerics with the next seed")
+    mode.add_argument("--bias", action="store_true",
+                      help=f"both numerics at {BIAS_REALISATIONS} realisations: the step's effect against the map's 2 sigma")
     args = ap.parse_args(argv)
+    if args.bias:
+        return bias_check(args.map)
     stem = "floor" if args.floor else "seed" if args.other_seed else "fine"
     args.out = args.out or ROOT / "data" / f"dip_map_corners_{stem}.nc"
-    preset = load_preset("dip_map")
-    raw = copy.deepcopy(preset.data["raw"])
-    names = corner_names(raw) + [edge_name(preset)]
-    raw["points"] = [p for p in raw["points"] if p["name"] in names]
+    raw, names = checked_points()
     if args.other_seed:
         raw["title"] = "hom: the dip map's corners and its step rule's edge with the next seed"
         raw["seed"] = raw.get("seed", 1) + 1
@@ -84,13 +100,66 @@ def main(argv=None) -> int:
         raw["title"] = "hom: the dip map's corners and its step rule's edge with exact Bessel functions"
         raw["run"]["bessel"] = "exact"
     else:
-        for p in raw["points"]:
-            p["dt"] = p.get("dt", raw["run"].get("dt", DEFAULT_DT)) / 2.0
-        raw["title"] = "hom: the dip map's corners and its step rule's edge at half their step, tol = 1e-6"
-        raw["run"]["tol"] = FINE_TOL
+        refine(raw)
     fine = open_sweep(sweep.run_sweep(resolve(raw), args.out, resume=True, progress=True))
     worst = report(open_sweep(args.map), fine, names)
     return 1 if worst > 2.0 else 0
+
+
+def checked_points():
+    """The dip-map preset's raw config cut to the checked points, and their names in order."""
+    preset = load_preset("dip_map")
+    raw = copy.deepcopy(preset.data["raw"])
+    names = corner_names(raw) + [edge_name(preset)]
+    raw["points"] = [p for p in raw["points"] if p["name"] in names]
+    return raw, names
+
+
+def refine(raw) -> None:
+    """Halve every point's step and tighten the history tolerance, in place."""
+    for p in raw["points"]:
+        p["dt"] = p.get("dt", raw["run"].get("dt", DEFAULT_DT)) / 2.0
+    raw["title"] = "hom: the dip map's corners and its step rule's edge at half their step, tol = 1e-6"
+    raw["run"]["tol"] = FINE_TOL
+
+
+def bias_check(map_path: Path) -> int:
+    """The --bias rule (module docstring): both numerics at BIAS_REALISATIONS, paired."""
+    raw, names = checked_points()
+    map_realisations = int(open_sweep(map_path).sizes["realisation"])
+    raw["run"]["realisations"] = BIAS_REALISATIONS
+    raw["title"] = f"hom: the dip map's corners and its step rule's edge, {BIAS_REALISATIONS} realisations"
+    runs = {}
+    for stem in ("map", "fine"):
+        if stem == "fine":
+            refine(raw)
+            raw["title"] += f", {BIAS_REALISATIONS} realisations"
+        out = ROOT / "data" / f"dip_map_corners_bias_{stem}.nc"
+        runs[stem] = open_sweep(sweep.run_sweep(resolve(copy.deepcopy(raw)), out, resume=True, progress=True))
+    return 1 if bias_report(runs["map"], runs["fine"], names, map_realisations) else 0
+
+
+def bias_report(coarse, fine, names: list[str], reference: int) -> int:
+    """Print the --bias table; returns how many points fail."""
+    shift = paired_shift(coarse, fine, reference_realisations=reference)
+    ratio = (abs(shift.change) / shift.bound).fillna(0.0)
+    margin = (shift.bound / shift.paired_error).where(shift.paired_error > 0)
+    print(f"| point | kappa | map dt | largest abs(dP) / bound (tau, class) | "
+          f"smallest bound / paired error | outcomes that differ | passes |")
+    print("|---|---|---|---|---|---|---|")
+    failures = 0
+    for name in names:
+        k = [str(n) for n in coarse.point_name.values].index(name)
+        r = ratio.isel(point=k)
+        at = np.unravel_index(int(np.argmax(r.values)), r.shape)
+        here = coarse.isel(point=k)
+        ok = float(r.max()) <= 1.0
+        failures += not ok
+        differ = int((here.outcome.values != fine.outcome.isel(point=k).values).sum())
+        print(f"| {name} | {float(here.kappa):.3f} | 1/{round(1 / float(here.dt))} | {float(r.max()):.2f} "
+              f"({float(r.tau[at[0]]):+.2f}, {str(r.outcome_class.values[at[1]])}) | {float(margin.isel(point=k).min()):.1f} | "
+              f"{differ} of {here.outcome.size} | {'yes' if ok else 'no'} |")
+    return failures
 
 
 def report(dip_map, rerun, names: list[str]) -> float:
