@@ -203,3 +203,15 @@ def record_marks(cfg: SweepConfig, point: int):
             traj.append(n_total)
     marks = sorted(set(window) | set(traj))
     return marks, window, traj
+
+
+def sample_step(cfg: SweepConfig, point: int) -> float:
+    """The spacing [T_F M_e] of the classifier's samples of a point's runs (hom.classify)."""
+    window = record_marks(cfg, point)[1]
+    return (window[1] - window[0]) * cfg.points[point]["dt"]
+
+
+def trajectory_times(cfg: SweepConfig, point: int = 0) -> np.ndarray:
+    """The times [T_F M_e] of a saved trajectory's samples (empty without saved trajectories);
+    the same at every point."""
+    return np.array(record_marks(cfg, point)[2]) * cfg.points[point]["dt"]

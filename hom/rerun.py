@@ -19,7 +19,7 @@ from hom.engine import Ensemble
 from hom.errors import ParameterError
 from hom.params import DropletParams
 from hom.plan import (Chunk, chunk_launch, chunk_noise, noise_keys, phase_signs, point_params, record_marks,
-                      run_numerics, splitter_halfwidth)
+                      run_numerics, sample_step, splitter_halfwidth, trajectory_times)
 from hom.runner import run_chunk, step_chunks
 from hom.store import config_of
 
@@ -58,7 +58,7 @@ def resimulate(ds: xr.Dataset, point: int, tau: int, realisation: int, *, every:
     _one_noise(ds)
     cfg = resolve(config_of(ds)["raw"]).with_overrides(output={"save_trajectories": True, "trajectory_every": every})
     r = run_chunk(cfg.to_json(), Chunk(point, tau, realisation, realisation + 1, angle=angle))
-    times = np.array(record_marks(cfg, point)[2]) * cfg.points[point]["dt"]
+    times = trajectory_times(cfg, point)
     if full:
         return {**r, "times": times}
     pos = r["trajectory_position"][0]
@@ -174,7 +174,7 @@ def classifier_windows(ds: xr.Dataset, cases):
         rows = [k for k, c in enumerate(cases) if c[0] == point]
         chunks = [Chunk(p, t, r, r + 1, angle=g) for p, g, t, r in (cases[k] for k in rows)]
         pos[rows], vel[rows], _, _ = step_chunks(cfg, chunks, window, early_stop=False)
-        sample_dt = (window[1] - window[0]) * cfg.points[point]["dt"]  # as the sweep's classifier had it
+        sample_dt = sample_step(cfg, point)  # as the sweep's classifier had it
     return pos, vel, sample_dt
 
 

@@ -24,7 +24,8 @@ from hom.errors import HomError, ConfigError
 from hom.numerics import CPU_LAUNCH_TRAJECTORIES, GPU_LAUNCH_TRAJECTORIES
 from hom.params import DropletParams
 from hom.plan import (Chunk, chunk_launch, chunk_noise, early_stop_notes, noise_keys, phase_signs, plan_chunks,
-                      point_params, record_marks, run_numerics, splitter_halfwidth, step_notes)
+                      point_params, record_marks, run_numerics, sample_step, splitter_halfwidth,
+                      step_notes)
 from hom.store import OutputLock, PartStore, assemble, git_commit, load_writer, write_netcdf
 
 
@@ -61,7 +62,7 @@ def run_chunks(config_json: str, chunks: list[Chunk], threads: int | None = None
     index = {m: k for k, m in enumerate(marks)}
     w = [index[m] for m in window]
     t = [index[m] for m in traj]
-    sample_dt = (window[1] - window[0]) * cfg.points[chunks[0].point]["dt"]
+    sample_dt = sample_step(cfg, chunks[0].point)
     results, start = [], 0
     for c in chunks:
         sl = slice(start, start + c.size)

@@ -26,7 +26,7 @@ from hom import __version__, variables
 from hom.classify import Outcome
 from hom.config import SweepConfig
 from hom.errors import ConfigError, DatasetError, StorageError
-from hom.plan import Chunk, record_marks, scan_axes
+from hom.plan import Chunk, record_marks, scan_axes, trajectory_times
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -207,7 +207,6 @@ def assemble(cfg: SweepConfig, parts: PartStore, chunks: list[Chunk], *, command
                **{k: np.full(shape, np.nan) for k in ("mean_separation", "min_separation", "max_separation")}}
     final = {k: np.full(shape + (2, 2), np.nan) for k in ("final_position", "final_velocity")}
     _, _, traj = record_marks(cfg, 0)
-    dt = cfg.points[0]["dt"]  # the times the steps mark are the same at every point
     if traj:
         final.update({k: np.full(shape + (2, len(traj), 2), np.nan)
                       for k in ("trajectory_position", "trajectory_velocity")})
@@ -239,7 +238,7 @@ def assemble(cfg: SweepConfig, parts: PartStore, chunks: list[Chunk], *, command
         coords[k] = (("point", "droplet"), np.array([p[k] for p in cfg.points], dtype=float), variables.attrs(k))
     if traj:
         tdims = ddims + ("time",)
-        coords["time"] = ("time", np.array(traj) * dt, variables.attrs("time"))
+        coords["time"] = ("time", trajectory_times(cfg), variables.attrs("time"))
         for prefix, key in (("", "trajectory_position"), ("v", "trajectory_velocity")):
             for axis, name in enumerate(("x", "y")):
                 data_vars[prefix + name] = (tdims, final[key][..., axis], variables.attrs(prefix + name))
