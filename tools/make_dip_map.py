@@ -36,10 +36,16 @@ def gamma_for_beta(diameter, drag, beta):
     return 1.0 - (1.0 - g0) * math.sqrt(b0 / beta)
 
 
+def step_lines(diameter, gamma, drag, a_A=CALIBRATED_A_A) -> list[str]:
+    """A point's ``dt = ...`` line where hom.numerics.step_for gives it a finer step than
+    run.dt (none elsewhere); gamma as the preset writes it, so the step is the written point's."""
+    dt = step_for(from_bath(diameter_mm=diameter, gamma_ratio=gamma, drag=drag, a_A=a_A).params.kappa)
+    return [f"dt = {dt:g}   # 1/{round(1 / dt)}: kappa < {4 * DEFAULT_DT:g}"] if dt != DEFAULT_DT else []
+
+
 def point(name, diameter, gamma, drag):
-    gamma = float(f"{gamma:.6g}")  # the preset's digits, so the step is chosen for the point as written
-    dt = step_for(from_bath(diameter_mm=diameter, gamma_ratio=gamma, drag=drag, a_A=CALIBRATED_A_A).params.kappa)
-    step = [f"dt = {dt:g}   # 1/{round(1 / dt)}: kappa < {4 * DEFAULT_DT:g}"] if dt != DEFAULT_DT else []
+    gamma = float(f"{gamma:.6g}")
+    step = step_lines(diameter, gamma, drag)
     return ["[[points]]", f'name = "{name}"', f"diameter_mm = {diameter:g}", f"gamma_ratio = {gamma:.6g}",
             f"drag = {drag}", f"a_A = {CALIBRATED_A_A}", 'alpha_model = "growth_rate"', *step, ""]
 

@@ -18,6 +18,7 @@ from hom import calibration
 from hom.analysis import open_sweep
 from hom.paper import PAPER_POINTS
 from hom.params import from_bath
+from make_dip_map import step_lines
 
 PRESETS = pathlib.Path(__file__).resolve().parents[1] / "data" / "presets"
 TAU = ["[tau]", "start = 0.0", "stop = 2.864788975654116   # 18 / 2 pi lambda_F", "count = 19", ""]
@@ -131,7 +132,8 @@ def main(coarse_path, final_path):
                 if not 0.0 < g < 0.99:
                     continue
                 lines += ["[[points]]", f'name = "C={drag} d={d} beta={beta:g}"', f"diameter_mm = {d}",
-                          f"gamma_ratio = {g:.6f}", f"drag = {drag}", f"a_A = {a_A!r}", ""]
+                          f"gamma_ratio = {g:.6f}", f"drag = {drag}", f"a_A = {a_A!r}",
+                          *step_lines(d, float(f"{g:.6f}"), drag, a_A), ""]
     write("parameter_space", lines + TAU + run_block(30))
     write("parallel", ["# Parallel-walker experiment (the grey region of the paper's beta-kappa figure): two walkers",
                        "# start side by side, 1.2 lambda_F apart, walking in parallel at the free speed, with",
