@@ -26,7 +26,11 @@ realisations (sigma_30: their Wilson half-widths; hom.analysis.paired_shift). Th
 at least ~3.4 paired standard errors. A point that fails has its step halved in the preset.
 Exits 1 if any point fails.
 
-    python tools/dip_map_convergence.py [--map data/dip_map.nc] [--out data/dip_map_corners_fine.nc] [--floor | --other-seed | --bias]
+With --step-above R, what a finer step rule would change: the map's points at dt = 1/16 whose
+dt / kappa exceeds R, rerun with the map's seeds and tolerance at dt = 1/32 (only the step
+changes), against data/dip_map.nc (data/dip_map_step_above_R.nc).
+
+    python tools/dip_map_convergence.py [--map data/dip_map.nc] [--out data/dip_map_corners_fine.nc] [--floor | --other-seed | --bias | --step-above R]
 """
 
 import argparse
@@ -87,9 +91,13 @@ def main(argv=None) -> int:
     mode.add_argument("--other-seed", action="store_true", help="rerun at the map's numerics with the next seed")
     mode.add_argument("--bias", action="store_true",
                       help=f"both numerics at {BIAS_REALISATIONS} realisations: the step's effect against the map's 2 sigma")
+    mode.add_argument("--step-above", type=float, default=None, metavar="R",
+                      help="rerun the map's points at dt = 1/16 with dt / kappa > R at dt = 1/32")
     args = ap.parse_args(argv)
     if args.bias:
         return bias_check(args.map)
+    if args.step_above is not None:
+        return step_above(args.map, args.step_above, args.out)
     stem = "floor" if args.floor else "seed" if args.other_seed else "fine"
     args.out = args.out or ROOT / "data" / f"dip_map_corners_{stem}.nc"
     raw, names = checked_points()
@@ -137,6 +145,19 @@ def bias_check(map_path: Path) -> int:
         out = ROOT / "data" / f"dip_map_corners_bias_{stem}.nc"
         runs[stem] = open_sweep(sweep.run_sweep(resolve(copy.deepcopy(raw)), out, resume=True, progress=True))
     return 1 if bias_report(runs["map"], runs["fine"], names, map_realisations) else 0
+
+
+def step_above(map_path: Path, ratio: float, out: Path | None) -> int:
+    """The --step-above rerun (module docstring); prints the comparison table."""
+    preset = load_preset("dip_map")
+    raw = copy.deepcopy(preset.data["raw"])
+    names = [p["name"] for p in preset.points if p["dt"] == DEFAULT_DT and p["dt"] / min(p["droplet_kappa"]) > ratio]
+    raw["points"] = [dict(p, dt=DEFAULT_DT / 2.0) for p in raw["points"] if p["name"] in names]
+    raw["title"] = f"hom: the dip map's points above dt = {ratio:g} kappa at dt = 1/16, rerun at 1/32"
+    out = out or ROOT / "data" / f"dip_map_step_above_{ratio:g}.nc"
+    finer = open_sweep(sweep.run_sweep(resolve(raw), out, resume=True, progress=True))
+    report(open_sweep(map_path), finer, names)
+    return 0
 
 
 def bias_report(coarse, fine, names: list[str], reference: int) -> int:
