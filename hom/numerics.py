@@ -19,10 +19,10 @@ from hom.quadrature import HistoryPlan, auto_tiers, history_plan
 #: Converged for class probabilities (docs/numerics.md, data/convergence): halving it changes none.
 DEFAULT_DT = 1.0 / 16.0
 #: Time step per droplet relaxation time kappa above which a sweep names the point: at dt = 0.43
-#: kappa halving the step moved the dip map's classes by 2.5 sigma. A floor, not a proof of
-#: convergence: at 0.2-0.25 kappa halving still moved them by 2.0-2.3 sigma, as much as two
-#: independent samples differ there (docs/beyond.md, "Numerics across the map"). The dip map's
-#: points use :func:`step_for`.
+#: kappa halving the step moved the dip map's classes by 2.5 sigma. Not fine enough: by the
+#: paired 120-run rule (docs/beyond.md, "Numerics across the map") the step is converged at 0.13,
+#: 0.22 and 0.18 kappa but not at 0.248 kappa, so the checks support 0.2; the shipped dip map
+#: was made with 0.25, and its points use :func:`step_for`.
 MAX_DT_PER_KAPPA = 0.25
 #: History quadrature: "auto" (tiers from the tolerance) or "brute" (every step).
 DEFAULT_TIERS = "auto"
