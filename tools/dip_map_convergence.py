@@ -24,7 +24,7 @@ point passes when abs(dP) <= 2 sqrt(sigma_30(P_map)^2 + sigma_30(P_fine)^2) at e
 class: the issue's 2 sigma, with the errors the two probabilities have at the map's 30
 realisations (sigma_30: their Wilson half-widths; hom.analysis.paired_shift). The bound is then
 at least ~3.4 paired standard errors. A point that fails has its step halved in the preset.
-Exits 1 if any point fails.
+Exits 1 if any point fails. --bias-at NAME ... applies the same rule at other points of the map.
 
 With --step-above R, what a finer step rule would change: the map's points at dt = 1/16 whose
 dt / kappa exceeds R, rerun with the map's seeds and tolerance at dt = 1/32 (only the step
@@ -35,6 +35,7 @@ changes), against data/dip_map.nc (data/dip_map_step_above_R.nc).
 
 import argparse
 import copy
+import re
 import sys
 from pathlib import Path
 
@@ -91,11 +92,13 @@ def main(argv=None) -> int:
     mode.add_argument("--other-seed", action="store_true", help="rerun at the map's numerics with the next seed")
     mode.add_argument("--bias", action="store_true",
                       help=f"both numerics at {BIAS_REALISATIONS} realisations: the step's effect against the map's 2 sigma")
+    mode.add_argument("--bias-at", nargs="+", metavar="NAME",
+                      help="the --bias rule at the map's points NAME (data/dip_map_bias_at_NAME_{map,fine}.nc)")
     mode.add_argument("--step-above", type=float, default=None, metavar="R",
                       help="rerun the map's points at dt = 1/16 with dt / kappa > R at dt = 1/32")
     args = ap.parse_args(argv)
-    if args.bias:
-        return bias_check(args.map)
+    if args.bias or args.bias_at:
+        return bias_check(args.map, args.bias_at)
     if args.step_above is not None:
         return step_above(args.map, args.step_above, args.out)
     stem = "floor" if args.floor else "seed" if args.other_seed else "fine"
@@ -114,11 +117,15 @@ def main(argv=None) -> int:
     return 1 if worst > 2.0 else 0
 
 
-def checked_points():
-    """The dip-map preset's raw config cut to the checked points, and their names in order."""
+def checked_points(names: list[str] | None = None):
+    """The dip-map preset's raw config cut to the checked points (or to ``names``), and their
+    names in order."""
     preset = load_preset("dip_map")
     raw = copy.deepcopy(preset.data["raw"])
-    names = corner_names(raw) + [edge_name(preset)]
+    names = names or corner_names(raw) + [edge_name(preset)]
+    unknown = set(names) - {p["name"] for p in raw["points"]}
+    if unknown:
+        raise SystemExit(f"--bias-at: no point named {sorted(unknown)[0]!r} in the dip map")
     raw["points"] = [p for p in raw["points"] if p["name"] in names]
     return raw, names
 
@@ -131,19 +138,22 @@ def refine(raw) -> None:
     raw["run"]["tol"] = FINE_TOL
 
 
-def bias_check(map_path: Path) -> int:
-    """The --bias rule (module docstring): both numerics at BIAS_REALISATIONS, paired."""
-    raw, names = checked_points()
+def bias_check(map_path: Path, names: list[str] | None = None) -> int:
+    """The --bias rule (module docstring): both numerics at BIAS_REALISATIONS, paired; at the
+    nine checked points, or at the map's points ``names`` (--bias-at)."""
+    raw, checked = checked_points(names)
+    stem = "dip_map_corners_bias" if names is None else "dip_map_bias_at_" + re.sub(r"[^0-9A-Za-z]+", "_", "_".join(names))
+    names = checked
     map_realisations = int(open_sweep(map_path).sizes["realisation"])
     raw["run"]["realisations"] = BIAS_REALISATIONS
     raw["title"] = f"hom: the dip map's corners and its step rule's edge, {BIAS_REALISATIONS} realisations"
     runs = {}
-    for stem in ("map", "fine"):
-        if stem == "fine":
+    for numerics in ("map", "fine"):
+        if numerics == "fine":
             refine(raw)
             raw["title"] += f", {BIAS_REALISATIONS} realisations"
-        out = ROOT / "data" / f"dip_map_corners_bias_{stem}.nc"
-        runs[stem] = open_sweep(sweep.run_sweep(resolve(copy.deepcopy(raw)), out, resume=True, progress=True))
+        out = ROOT / "data" / f"{stem}_{numerics}.nc"
+        runs[numerics] = open_sweep(sweep.run_sweep(resolve(copy.deepcopy(raw)), out, resume=True, progress=True))
     return 1 if bias_report(runs["map"], runs["fine"], names, map_realisations) else 0
 
 
