@@ -159,6 +159,11 @@ def representatives(ds: xr.Dataset, *, include_unresolved: bool = False) -> dict
     return out
 
 
+def _run_dims(ds: xr.Dataset) -> list[str]:
+    """The dimensions of a sweep's outcomes, in order, the realisations last."""
+    return [d for d in ("point", *SCAN_DIMS, "tau", "realisation") if d in ds.outcome.dims]
+
+
 def compare_sweeps(a: xr.Dataset, b: xr.Dataset) -> dict:
     """Two paired sweeps (same config and seed, e.g. before and after a change) outcome by outcome
     and class by class: runs, outcomes that differ, the largest ``|P_a - P_b|`` and that over its
@@ -173,7 +178,7 @@ def compare_sweeps(a: xr.Dataset, b: xr.Dataset) -> dict:
     def worst(r):
         return float(r.max()) if np.isfinite(r).any() else 0.0
 
-    dims = [d for d in ("point", *SCAN_DIMS, "tau", "realisation") if d in a.outcome.dims]
+    dims = _run_dims(a)
     oa = a.outcome.transpose(*dims).values
     ob = b.outcome.transpose(*dims).values
     differ = oa != ob
@@ -194,7 +199,6 @@ def compare_sweeps(a: xr.Dataset, b: xr.Dataset) -> dict:
     return out
 
 
-
 def paired_shift(a: xr.Dataset, b: xr.Dataset, *, reference_realisations: int, z: float = 2.0) -> xr.Dataset:
     """How far a change (sweep a -> sweep b, same config and seeds but for the change) moves each
     class probability, estimated from the paired runs, against the error a sweep of
@@ -207,12 +211,13 @@ def paired_shift(a: xr.Dataset, b: xr.Dataset, *, reference_realisations: int, z
     half-width at ``reference_realisations`` (the errors :func:`compare_sweeps` adds, as two sweeps
     of that size would report them); ``within`` = |change| <= bound. All dimensionless.
     """
-    dims = [d for d in ("point", *SCAN_DIMS, "tau", "realisation") if d in a.outcome.dims]
+    dims = _run_dims(a)
     oa, ob = a.outcome.transpose(*dims), b.outcome.transpose(*dims)
     if oa.shape != ob.shape:
         raise DatasetError(f"paired sweeps must have the same shape; got {oa.shape} and {ob.shape}")
     both = (oa.values >= 0) & (ob.values >= 0)
     n = both.sum(axis=-1)
+    m = reference_realisations
     shift, error, bound = [], [], []
     with np.errstate(invalid="ignore", divide="ignore"):
         for o in Outcome:
@@ -221,7 +226,6 @@ def paired_shift(a: xr.Dataset, b: xr.Dataset, *, reference_realisations: int, z
             pa, pb = in_a.sum(axis=-1) / n, in_b.sum(axis=-1) / n
             shift.append(pb - pa)
             error.append(np.sqrt(enter + leave - (enter - leave) ** 2 / n) / n)
-            m = reference_realisations
             bound.append(z * np.hypot(wilson_half_width(m * pa, m), wilson_half_width(m * pb, m)))
     out_dims = (*dims[:-1], "outcome_class")
     coords = {d: a[d] for d in dims[:-1]} | {"outcome_class": CLASSES}

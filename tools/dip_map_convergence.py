@@ -142,19 +142,22 @@ def bias_check(map_path: Path, names: list[str] | None = None) -> int:
     """The --bias rule (module docstring): both numerics at BIAS_REALISATIONS, paired; at the
     nine checked points, or at the map's points ``names`` (--bias-at)."""
     raw, checked = checked_points(names)
-    stem = "dip_map_corners_bias" if names is None else "dip_map_bias_at_" + re.sub(r"[^0-9A-Za-z]+", "_", "_".join(names))
-    names = checked
+    if names is None:
+        stem, where = "dip_map_corners_bias", "the dip map's corners and its step rule's edge"
+    else:
+        stem = "dip_map_bias_at_" + re.sub(r"[^0-9A-Za-z]+", "_", "_".join(names))
+        where = "the dip map at " + "; ".join(checked)
     map_realisations = int(open_sweep(map_path).sizes["realisation"])
     raw["run"]["realisations"] = BIAS_REALISATIONS
-    raw["title"] = f"hom: the dip map's corners and its step rule's edge, {BIAS_REALISATIONS} realisations"
     runs = {}
     for numerics in ("map", "fine"):
         if numerics == "fine":
             refine(raw)
-            raw["title"] += f", {BIAS_REALISATIONS} realisations"
+        finer = " at half their step, tol = 1e-6" if numerics == "fine" else ""
+        raw["title"] = f"hom: {where}{finer}, {BIAS_REALISATIONS} realisations"
         out = ROOT / "data" / f"{stem}_{numerics}.nc"
         runs[numerics] = open_sweep(sweep.run_sweep(resolve(copy.deepcopy(raw)), out, resume=True, progress=True))
-    return 1 if bias_report(runs["map"], runs["fine"], names, map_realisations) else 0
+    return 1 if bias_report(runs["map"], runs["fine"], checked, map_realisations) else 0
 
 
 def step_above(map_path: Path, ratio: float, out: Path | None) -> int:

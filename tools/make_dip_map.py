@@ -17,7 +17,7 @@ import pathlib
 import numpy as np
 
 from hom.paper import PAPER_POINTS
-from hom.numerics import DEFAULT_DT, step_for
+from hom.numerics import DEFAULT_DT, MAX_DT_PER_KAPPA, step_for
 from hom.params import CALIBRATED_A_A, from_bath
 
 PRESET = pathlib.Path(__file__).resolve().parents[1] / "data" / "presets" / "dip_map.toml"
@@ -40,7 +40,7 @@ def step_lines(diameter, gamma, drag, a_A=CALIBRATED_A_A) -> list[str]:
     """A point's ``dt = ...`` line where hom.numerics.step_for gives it a finer step than
     run.dt (none elsewhere); gamma as the preset writes it, so the step is the written point's."""
     dt = step_for(from_bath(diameter_mm=diameter, gamma_ratio=gamma, drag=drag, a_A=a_A).params.kappa)
-    return [f"dt = {dt:g}   # 1/{round(1 / dt)}: kappa < {4 * DEFAULT_DT:g}"] if dt != DEFAULT_DT else []
+    return [f"dt = {dt:g}   # 1/{round(1 / dt)}: kappa < {DEFAULT_DT / MAX_DT_PER_KAPPA:g}"] if dt != DEFAULT_DT else []
 
 
 def point(name, diameter, gamma, drag):
