@@ -18,12 +18,11 @@ from hom.quadrature import HistoryPlan, auto_tiers, history_plan
 
 #: Converged for class probabilities (docs/numerics.md, data/convergence): halving it changes none.
 DEFAULT_DT = 1.0 / 16.0
-#: Time step per droplet relaxation time kappa above which a sweep names the point: at dt = 0.43
-#: kappa halving the step moved the dip map's classes by 2.5 sigma. Not fine enough: by the
-#: paired 120-run rule (docs/beyond.md, "Numerics across the map") the step is converged at 0.13,
-#: 0.22, 0.18 and 0.196 kappa but not at 0.248 kappa, so the checks support 0.2; the shipped
-#: dip map was made with 0.25, and its points use :func:`step_for`.
-MAX_DT_PER_KAPPA = 0.25
+#: Time step per droplet relaxation time kappa above which a sweep names the point, and below
+#: which :func:`step_for` keeps a point's step. At dt = 0.43 kappa halving the step moved the dip
+#: map's classes by 2.5 sigma; by the paired 120-run rule (docs/beyond.md, "Numerics across the
+#: map") the step is converged at 0.13, 0.18, 0.196 and 0.22 kappa but not at 0.248 kappa.
+MAX_DT_PER_KAPPA = 0.2
 #: History quadrature: "auto" (tiers from the tolerance) or "brute" (every step).
 DEFAULT_TIERS = "auto"
 #: Target relative error of the tiered history sum against the brute-force sum. Set by what the

@@ -5,8 +5,8 @@ Both drags of the paper (C = 0.17, 0.33), diameters 0.6 to 1.0 mm in 9 steps, an
 walker covers 2 r_1 by t = 250) to beta = 25 (above the paper's "chasing or uncorrelated"
 beta = 20); the paper's six points A-F are added on their own curves with their own Gamma.
 a_A = 1.7 (the calibration), the growth-rate alpha, the paper's 19 tau, 30 realisations.
-Points whose droplet relaxes faster than 4 steps of 1/16 (kappa < 0.25) get the finer step of
-hom.numerics.step_for: the map's corner check failed at dt = 0.43 kappa.
+Points whose droplet relaxes faster than 5 steps of 1/16 (kappa < 0.3125) get the finer step of
+hom.numerics.step_for: the map's paired checks failed at dt = 0.43 and 0.248 kappa.
 
     python tools/make_dip_map.py
 """
