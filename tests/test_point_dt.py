@@ -25,11 +25,12 @@ def _raw(points, **run):
     return raw
 
 
-def test_step_for_halves_until_a_quarter_of_kappa():
+def test_step_for_halves_until_a_fifth_of_kappa():
     assert step_for(1.0) == DEFAULT_DT
-    assert step_for(0.25) == DEFAULT_DT  # exactly a quarter: kept
-    assert step_for(0.145) == 1.0 / 32.0
-    assert step_for(0.1) == 1.0 / 64.0  # 1/32 = 0.31 kappa
+    assert step_for(0.3125) == DEFAULT_DT  # exactly a fifth: kept
+    assert step_for(0.25) == 1.0 / 32.0  # 1/16 = 0.25 kappa
+    assert step_for(0.145) == 1.0 / 64.0  # 1/32 = 0.22 kappa
+    assert step_for(0.07) == 1.0 / 128.0  # 1/64 = 0.22 kappa
     for kappa in (0.01, 0.07, 0.3, 2.0):
         dt = step_for(kappa)
         assert dt <= MAX_DT_PER_KAPPA * kappa and (dt == DEFAULT_DT or 2 * dt > MAX_DT_PER_KAPPA * kappa)
