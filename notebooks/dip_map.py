@@ -19,10 +19,9 @@
 # The paper measured six points (A–F). Preset `dip_map` covers the bath's parameter plane: both
 # drags C = 0.17 and 0.33, droplet diameters 0.6–1.0 mm, and along each (C, diameter) curve ten
 # forcings Γ/Γ_F from β = 3 to β = 25, with A–F on their own curves; 19 τ, 30 realisations each.
-# The 25 points whose droplet relaxes fastest (κ < 0.25) run at dt = 1/32, the others at 1/16
-# (the dataset's coordinate `dt`; the numerics page has why). By the paired 120-run check those
-# are converged, but 1/16 is not at kappa = 0.252: the 18 points at C = 0.33 with kappa from 0.25
-# to 0.31 (beta 6-20) are not shown converged (docs, "Numerics across the map").
+# The 43 points whose droplet relaxes fastest (κ < 0.3125, all at C = 0.33) run at dt = 1/32, the
+# lightest (κ = 0.145) at 1/64, the others at 1/16 (the dataset's coordinate `dt`): the step is at
+# most κ/5, which the paired 120-run checks support (docs, "Numerics across the map").
 # For every point: its dips with bootstrap errors (`hom.dips`), the visibility of the most
 # visible one, how many there are, and which family of classes fills it.
 
