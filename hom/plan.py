@@ -126,10 +126,16 @@ def run_numerics(cfg: SweepConfig, point: int) -> Numerics:
                     bessel=run["bessel"])
 
 
+def step_per_kappa(point: dict) -> float:
+    """A resolved point's time step over the relaxation time kappa of its faster-relaxing droplet
+    (dimensionless): what MAX_DT_PER_KAPPA bounds."""
+    return point["dt"] / min(point["droplet_kappa"])
+
+
 def step_notes(cfg: SweepConfig) -> list[str]:
     """One line naming the points whose time step is coarser than MAX_DT_PER_KAPPA of a
     droplet's relaxation time kappa, where the step is known to move the classes (docs/numerics.md)."""
-    per_kappa = [(p["name"], p["dt"] / min(p["droplet_kappa"])) for p in cfg.points]  # the faster droplet's
+    per_kappa = [(p["name"], step_per_kappa(p)) for p in cfg.points]
     coarse = [f"{name} (dt = {r:.2f} kappa)" for name, r in per_kappa if r > MAX_DT_PER_KAPPA * (1 + 1e-12)]
     if not coarse:
         return []

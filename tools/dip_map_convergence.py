@@ -45,6 +45,7 @@ from hom import sweep
 from hom.analysis import compare_sweeps, open_sweep, paired_shift
 from hom.config import load_preset, resolve
 from hom.numerics import DEFAULT_DT
+from hom.plan import step_per_kappa
 
 ROOT = Path(__file__).resolve().parents[1]
 FINE_TOL = 1e-6
@@ -66,7 +67,7 @@ def corner_names(raw) -> list[str]:
 def edge_name(cfg) -> str:
     """The point of the map at dt = 1/16 whose droplet relaxes fastest (largest dt / kappa)."""
     coarse = [p for p in cfg.points if p["dt"] == DEFAULT_DT]
-    return max(coarse, key=lambda p: p["dt"] / min(p["droplet_kappa"]))["name"]
+    return max(coarse, key=step_per_kappa)["name"]
 
 
 def largest_paired_z(a: np.ndarray, b: np.ndarray) -> float:
@@ -164,7 +165,7 @@ def step_above(map_path: Path, ratio: float, out: Path | None) -> int:
     """The --step-above rerun (module docstring); prints the comparison table."""
     preset = load_preset("dip_map")
     raw = copy.deepcopy(preset.data["raw"])
-    names = [p["name"] for p in preset.points if p["dt"] == DEFAULT_DT and p["dt"] / min(p["droplet_kappa"]) > ratio]
+    names = [p["name"] for p in preset.points if p["dt"] == DEFAULT_DT and step_per_kappa(p) > ratio]
     raw["points"] = [dict(p, dt=DEFAULT_DT / 2.0) for p in raw["points"] if p["name"] in names]
     raw["title"] = f"hom: the dip map's points above dt = {ratio:g} kappa at dt = 1/16, rerun at 1/32"
     out = out or ROOT / "data" / f"dip_map_step_above_{ratio:g}.nc"
