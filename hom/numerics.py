@@ -21,7 +21,7 @@ DEFAULT_DT = 1.0 / 16.0
 #: Time step per droplet relaxation time kappa above which a sweep names the point, and below
 #: which :func:`step_for` keeps a point's step. At dt = 0.43 kappa halving the step moved the dip
 #: map's classes by 2.5 sigma; by the paired 120-run rule (docs/beyond.md, "Numerics across the
-#: map") the step is converged at 0.13, 0.18, 0.196 and 0.22 kappa but not at 0.248 kappa.
+#: map") the step is converged at 0.124, 0.13, 0.18, 0.196 and 0.22 kappa but not at 0.248 kappa.
 MAX_DT_PER_KAPPA = 0.2
 #: History quadrature: "auto" (tiers from the tolerance) or "brute" (every step).
 DEFAULT_TIERS = "auto"
