@@ -17,7 +17,7 @@ _LAZY = {"simulate": "hom.engine", "Ensemble": "hom.engine", "Numerics": "hom.nu
 
 #: The public submodules, importable as attributes of ``hom``.
 SUBMODULES = ("analysis", "plots", "config", "params", "sweep", "engine", "numerics", "store", "classify",
-              "early_stop", "free_walker", "distinguish", "dips", "rerun", "animate", "calibration", "bench",
+              "early_stop", "free_walker", "distinguish", "dips", "diptable", "summary", "rerun", "animate", "calibration", "bench",
               "reference", "launch", "schema", "errors")
 
 

@@ -12,12 +12,13 @@ import numpy as np
 import xarray as xr
 
 from hom.classify import Outcome
-from hom.dips import BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED, bootstrap_dips, curve_dips, find_dips, wilson_half_width
+from hom.dips import BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED, bootstrap_dips, can_mirror, curve_dips, find_dips, wilson_half_width
 from hom.launch import TAU_MAX
 from hom.errors import DatasetError
 from hom.store import config_of, open_sweep
 
-__all__ = ["open_sweep", "config_of", "probabilities", "find_dips", "dip_table", "dip_line", "classes_seen", "representatives",
+__all__ = ["open_sweep", "config_of", "probabilities", "find_dips", "dip_table", "classes_seen", "representatives",
+           "mirror_symmetric",
            "compare_sweeps", "paired_shift", "summary_text", "comoving_offsets", "unbinding_grid", "wilson_interval"]
 
 CLASSES = [o.label for o in Outcome]
@@ -98,22 +99,40 @@ def _blocks(ds: xr.Dataset):
             yield sel, labels
 
 
+def mirror_symmetric(ds: xr.Dataset) -> np.ndarray:
+    """Per point [point], whether P(tau) = P(-tau) holds (docs/model.md section 5.7): the crossing
+    launch of two identical droplets, in phase, without the beam splitter, on a tau grid from 0.
+    Swapping the droplets and mirroring x maps the launch at tau onto the one at -tau, up to a
+    start farther out by |tau| on the same straight free path."""
+    config = config_of(ds) if "config_json" in ds.attrs else {}
+    swept = (config.get("experiment", "hom") == "hom" and config.get("launch", {}).get("phase", "in") == "in"
+             and not config.get("splitter", {}).get("enabled", False) and can_mirror(ds.tau.values))
+    if "diameter_ratio" in ds.coords:
+        equal = np.abs(ds.diameter_ratio.values.astype(float) - 1.0) < 1e-12
+    else:
+        equal = np.ones(ds.sizes["point"], dtype=bool)
+    return np.asarray(swept & equal, dtype=bool) if config else np.zeros(ds.sizes["point"], dtype=bool)
+
+
 def dip_table(ds: xr.Dataset, *, resamples: int = BOOTSTRAP_RESAMPLES, seed: int = BOOTSTRAP_SEED,
               **kwargs) -> list[dict]:
-    """The dips of every point (and angle) of a sweep with their bootstrap errors
-    (:func:`hom.dips.bootstrap_dips`; ``resamples=0``: no errors). Rows carry the point name (and
-    the angle [degree]); a block without a dip gives one row of depth 0."""
+    """The dips of every point (and angle, noise) of a sweep with their errors
+    (:func:`hom.dips.bootstrap_dips`; ``resamples=0``: no errors), the curve mirrored about tau = 0
+    where :func:`mirror_symmetric` says P(tau) = P(-tau). Rows carry the point name (and the
+    angle [degree], the noise); a block without a dip gives one row of depth 0."""
     rows = []
     codes_of = {o.label: o.value for o in Outcome}
     dims = [d for d in ("point", *SCAN_DIMS, "tau", "realisation") if d in ds.outcome.dims]
     codes = ds.outcome.transpose(*dims).values
+    symmetric = mirror_symmetric(ds)
     for sel, labels in _blocks(ds):
         block = codes[tuple(sel[d] for d in dims[:-2])]
+        options = {"symmetric": bool(symmetric[sel["point"]]), **kwargs}
         if resamples:
             dips = bootstrap_dips(block, ds.tau.values, CLASSES, codes_of=codes_of, resamples=resamples, seed=seed,
-                                  **kwargs)
+                                  **options)
         else:
-            dips = curve_dips(block, ds.tau.values, CLASSES, codes_of=codes_of, **kwargs)
+            dips = curve_dips(block, ds.tau.values, CLASSES, codes_of=codes_of, **options)
         if not dips:
             rows.append({**labels, "tau": np.nan, "depth": 0.0, "visibility": 0.0, "width": np.nan,
                          "classes": [], "open": False})
@@ -285,89 +304,3 @@ def unbinding_grid(parallel: xr.Dataset):
     for p, k, b in zip(prob, kap, bet):
         grid[np.searchsorted(bs, b), np.searchsorted(ks, k)] = float(p)
     return ks, bs, grid
-
-
-def _point_header(ds: xr.Dataset, k: int) -> str:
-    bits = []
-    for name, label, fmt in (("d_hat", "d_hat", ".3g"), ("gamma_ratio", "Gamma", ".3g"), ("drag", "C", ".3g"),
-                             ("a_A", "a_A", ".4g"), ("kappa", "kappa", ".3f"), ("beta", "beta", ".3f"),
-                             ("speed", "V", ".3f")):
-        if name in ds.coords and np.isfinite(float(ds[name].values[k])):
-            bits.append(f"{label} {float(ds[name].values[k]):{fmt}}")
-    if "diameter_ratio" in ds.coords and abs(float(ds.diameter_ratio.values[k]) - 1.0) > 1e-12:
-        d = ds.droplet_d_hat.values[k]
-        v = ds.droplet_speed.values[k]
-        bits = [b for b in bits if not b.startswith(("d_hat", "kappa", "beta", "V "))]
-        bits.insert(0, f"unequal droplets d2/d1 {float(ds.diameter_ratio.values[k]):.3g} (d_hat {d[0]:.3g}, {d[1]:.3g}; "
-                       f"V {v[0]:.3f}, {v[1]:.3f})")
-    n = ds.sizes["realisation"]
-    return f"point {ds.point_name.values[k]}  ({', '.join(bits)}; {n} realisations per tau)"
-
-
-def _pm(d: dict, key: str, fmt: str = ".2f") -> str:
-    err = d.get(f"{key}_error")
-    return f"{d[key]:{fmt}}" + (f" ± {err:{fmt}}" if err is not None and np.isfinite(err) else "")
-
-
-def dip_line(d: dict) -> str:
-    """One dip as printed by ``hom summary``: each number with its 1-sigma bootstrap error."""
-    width = "open" if d["open"] else _pm(d, "width")
-    errors = d.get("share_errors", {})
-    shares = d.get("shares", {})
-    filled = ", ".join(f"{c} {shares[c]:.2f}" + (f" ± {errors[c]:.2f}" if np.isfinite(errors.get(c, np.nan)) else "")
-                       for c in d["classes"]) or "-"
-    found = f" (found in {100 * d['found']:.0f} % of resamples)" if "found" in d else ""
-    return (f"dip at tau {_pm(d, 'tau')}: depth {_pm(d, 'depth')}, width {width}, visibility "
-            f"{_pm(d, 'visibility')}, filled by {filled}{found}")
-
-
-def summary_text(ds: xr.Dataset) -> str:
-    """Per point: a row per tau [lambda_F] with the percentage of each class that occurs there,
-    then the dips (tau, depth, width, visibility, classes). What a sweep prints at its end."""
-    prob = probabilities(ds)
-    dips = dip_table(ds)
-    lines = [str(ds.attrs.get("title", "hom sweep"))]
-    for sel, labels in _blocks(ds):
-        k = sel["point"]
-        pk = prob.probability.isel(sel)
-        present = [c for c in CLASSES if float(pk.sel(outcome_class=c).max()) > 0]
-        widths = [max(6, len(c)) for c in present]
-        header = (_point_header(ds, k) + (f", angle {labels['angle']:g} degrees" if "angle" in labels else "")
-                  + (f", noise {labels['noise']:g}" if "noise" in labels else ""))
-        lines += ["", header,
-                  "  tau/lambda_F " + " ".join(f"{c:>{w}}" for c, w in zip(present, widths)) + "   (% of runs)"]
-        for t in range(ds.sizes["tau"]):
-            row = [100.0 * float(pk.isel(tau=t).sel(outcome_class=c)) for c in present]
-            lines.append(f"  {float(ds.tau.values[t]):12.2f} " + " ".join(f"{v:{w}.1f}" for v, w in zip(row, widths)))
-        found = [d for d in dips if all(d.get(key) == v for key, v in labels.items()) and d["depth"] > 0]
-        if not found:
-            lines.append("  dips: none")
-        for d in found:
-            lines.append("  " + dip_line(d))
-    return "\n".join(lines)
-
-
-def main(argv=None) -> int:
-    """``python -m hom.analysis FILE.nc`` (the same as ``hom summary FILE.nc``): print a dataset's
-    class table and dips."""
-    import argparse
-    import sys
-
-    ap = argparse.ArgumentParser(prog="python -m hom.analysis",
-                                 description="Print the class probabilities and dips of a hom sweep dataset.")
-    ap.add_argument("dataset", help="a netCDF file written by hom sweep")
-    args = ap.parse_args(argv)
-    try:
-        ds = open_sweep(args.dataset)
-    except DatasetError as exc:
-        sys.stderr.write(f"hom.analysis: error: {exc}\n")
-        return 2
-    try:
-        print(summary_text(ds))
-    except BrokenPipeError:  # e.g. piped into head
-        sys.stderr.close()
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -19,8 +19,9 @@ from hom.errors import ConfigError, HomError
 
 
 def _summary(args) -> int:
-    from hom.analysis import dip_table, summary_text
-    from hom.dips import write_dips
+    from hom.analysis import dip_table
+    from hom.summary import summary_text
+    from hom.diptable import write_dips
     from hom.store import open_sweep
 
     ds = open_sweep(args.dataset)

@@ -1,6 +1,7 @@
 """The dip map of the bath's parameter plane (preset ``dip_map``): per point, the number of HOM
-dips, the visibility of the deepest one (with its bootstrap error) and the family of classes
-that fills it; and the figures that draw them over (diameter, Gamma/Gamma_F) and over the
+dips, the visibility of the deepest one (with its error) and the family of classes that fills
+it, and the paper's own statistic, the families above 20 % at some tau (its parameter-space
+markers, :func:`hom.analysis.classes_seen`); and the figures that draw them over (diameter, Gamma/Gamma_F) and over the
 paper's (kappa, beta) axes, one panel per drag C, with the paper's points A-F marked.
 
 The table comes from :func:`hom.analysis.dip_table` (so from :mod:`hom.dips`); nothing here
@@ -14,13 +15,15 @@ from matplotlib.ticker import NullFormatter, ScalarFormatter
 import numpy as np
 import xarray as xr
 
-from hom.analysis import FAMILIES, dip_table
+from hom.analysis import FAMILIES, classes_seen, dip_table
 
 #: Family codes of ``deepest_family`` (0: no dip).
 FAMILY_CODES = ("none", "promenading", "orbiting", "chasing", "other")
 FAMILY_COLOUR = {"none": "0.85", "promenading": "tab:red", "orbiting": "tab:green", "chasing": "tab:blue",
                  "other": "0.45"}
 PAPER_LETTERS = ("A", "B", "C", "D", "E", "F")
+#: Bits of ``families_seen``: the families the paper marks (one bit each; 0: uncorrelated only).
+SEEN_BITS = {family: 1 << k for k, family in enumerate(FAMILIES)}
 
 
 def family_of(classes: list[str]) -> str:
@@ -36,8 +39,9 @@ def family_of(classes: list[str]) -> str:
 
 def map_table(ds: xr.Dataset, rows: list[dict] | None = None) -> xr.Dataset:
     """Per point of a dip-map sweep: n_dips, deepest_visibility (and _error), deepest_tau,
-    deepest_family (a code of FAMILY_CODES) beside the point's drag, diameter, Gamma, kappa,
-    beta. rows: a :func:`hom.analysis.dip_table` of ``ds`` (computed if not given)."""
+    deepest_family (a code of FAMILY_CODES), families_seen (the paper's markers, bits of
+    SEEN_BITS) beside the point's drag, diameter, Gamma, kappa, beta. rows: a
+    :func:`hom.analysis.dip_table` of ``ds`` (computed if not given)."""
     rows = dip_table(ds) if rows is None else rows
     names = [str(n) for n in ds.point_name.values]
     n = len(names)
@@ -52,10 +56,15 @@ def map_table(ds: xr.Dataset, rows: list[dict] | None = None) -> xr.Dataset:
         if r["visibility"] > vis[k]:
             vis[k], vis_err[k], tau[k] = r["visibility"], r.get("visibility_error", np.nan), r["tau"]
             family[k] = FAMILY_CODES.index(family_of(r["classes"]))
+    seen = classes_seen(ds)
+    bits = np.array([sum(SEEN_BITS[f] for f in seen[name]["families"]) for name in names], dtype=np.int8)
     out = xr.Dataset(
         {"n_dips": ("point", n_dips, {"units": "1", "long_name": "number of dips"}),
+         "families_seen": ("point", bits, {"long_name": "families above 20 % at some tau (the paper's markers)",
+                                           "flag_masks": np.array(list(SEEN_BITS.values()), dtype=np.int8),
+                                           "flag_meanings": " ".join(SEEN_BITS)}),
          "deepest_visibility": ("point", vis, {"units": "1", "long_name": "visibility of the most visible dip"}),
-         "deepest_visibility_error": ("point", vis_err, {"units": "1", "long_name": "its 1-sigma bootstrap error"}),
+         "deepest_visibility_error": ("point", vis_err, {"units": "1", "long_name": "its 1-sigma error"}),
          "deepest_tau": ("point", tau, {"units": "lambda_F", "long_name": "position of the most visible dip"}),
          "deepest_family": ("point", family, {"long_name": "family filling the most visible dip",
                                               "flag_values": np.arange(len(FAMILY_CODES), dtype=np.int8),
@@ -116,9 +125,23 @@ def dip_map_figure(table: xr.Dataset, *, axes: str = "bath"):
     return fig
 
 
+def seen_families(table: xr.Dataset) -> list[list[str]]:
+    """Per point of a map table, the families above 20 % at some tau (the paper's markers)."""
+    return [[f for f, bit in SEEN_BITS.items() if int(b) & bit] for b in table.families_seen.values]
+
+
+def seen_counts(table: xr.Dataset) -> dict:
+    """How many points of a map table have each family above 20 % at some tau, and how many none."""
+    seen = seen_families(table)
+    out = {f: sum(f in s for s in seen) for f in SEEN_BITS}
+    out["none"] = sum(not s for s in seen)
+    return out
+
+
 def where_dips_live(table: xr.Dataset) -> dict:
     """Numbers for the text: per drag, points, points with a dip, with a dip of visibility above
-    0.5 (classical bound), median number of dips, and how often each family fills the deepest."""
+    0.5 (classical bound), median number of dips, how often each family fills the deepest, and
+    how many points have each family above 20 % at some tau (the paper's statistic)."""
     out = {}
     for drag in sorted({float(c) for c in table.drag.values}):
         sub = table.isel(point=np.flatnonzero(np.isclose(table.drag.values, drag)))
@@ -126,5 +149,6 @@ def where_dips_live(table: xr.Dataset) -> dict:
         out[drag] = {"points": int(sub.sizes["point"]), "with_dip": int((sub.n_dips > 0).sum()),
                      "visibility_above_half": int((sub.deepest_visibility > 0.5).sum()),
                      "median_dips": float(np.median(sub.n_dips.values)),
-                     "families": {f: fams.count(f) for f in FAMILY_CODES if fams.count(f)}}
+                     "families": {f: fams.count(f) for f in FAMILY_CODES if fams.count(f)},
+                     "seen": seen_counts(sub)}
     return out

@@ -8,7 +8,8 @@ import json
 import numpy as np
 import xarray as xr
 
-from hom.analysis import CLASSES, find_dips, probabilities
+from hom.analysis import CLASSES, find_dips, mirror_symmetric, probabilities
+from hom.dips import MIN_DEPTH
 from hom.cf import LAMBDA_F
 
 
@@ -32,7 +33,7 @@ def arrival_shift(ds: xr.Dataset, k: int) -> float:
     return r1 * (1.0 - v2 / v1) / LAMBDA_F
 
 
-def follow_dips(ds: xr.Dataset, letter: str, *, min_depth: float = 0.1) -> list[dict]:
+def follow_dips(ds: xr.Dataset, letter: str, *, min_depth: float = MIN_DEPTH) -> list[dict]:
     """The dips of the equal pair (d2/d1 = 1) followed through the mismatch.
 
     A faster droplet 2 arrives earlier, so a dip of the equal pair at tau is looked for at
@@ -44,6 +45,7 @@ def follow_dips(ds: xr.Dataset, letter: str, *, min_depth: float = 0.1) -> list[
     classes, found.
     """
     prob = probabilities(ds)
+    symmetric = mirror_symmetric(ds)
     bound = [c for c in CLASSES if c not in ("uncorrelated", "unresolved")]
     tau = ds.tau.values
     curves, shifts = {}, {}
@@ -51,8 +53,9 @@ def follow_dips(ds: xr.Dataset, letter: str, *, min_depth: float = 0.1) -> list[
         shifts[ratio] = arrival_shift(ds, k)
         pk = prob.isel(point=k)
         p_unc = pk.probability.sel(outcome_class="uncorrelated").values
-        dips = find_dips(tau, p_unc, error=pk.error.sel(outcome_class="uncorrelated").values, min_depth=min_depth,
-                         class_probs={c: pk.probability.sel(outcome_class=c).values for c in bound})
+        dips = find_dips(tau, pk["count"].sel(outcome_class="uncorrelated").values,
+                         pk.n.values, min_depth=min_depth, symmetric=bool(symmetric[k]),
+                         class_counts={c: pk["count"].sel(outcome_class=c).values for c in bound})
         curves[ratio] = (p_unc, dips)
     if 1.0 not in curves:
         return []

@@ -125,7 +125,7 @@ def run(args: argparse.Namespace, *, prog: str = "hom sweep", argv=None) -> int:
         sys.stderr.write(f"{prog}: interrupted; finished chunks are kept, rerun with --resume to finish\n")
         return 130
     if not args.quiet:
-        from hom.analysis import summary_text
+        from hom.summary import summary_text
 
         print(summary_text(open_sweep(out)))
         print(f"\nwrote {out}  (the same table: hom summary {out}; in Python: "

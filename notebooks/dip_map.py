@@ -35,8 +35,8 @@ from pathlib import Path
 
 import matplotlib.pyplot as plt
 
-from hom import analysis, dipmap
-from hom.dips import write_dips
+from hom import analysis, dipmap, summary
+from hom.diptable import write_dips
 
 ds = analysis.open_sweep(DATASET)
 rows = analysis.dip_table(ds)
@@ -79,4 +79,4 @@ for drag, numbers in dipmap.where_dips_live(table).items():
 for letter in dipmap.PAPER_LETTERS:
     if letter in table.point.values:
         for r in (r for r in rows if r["point"] == letter and r["depth"] > 0):
-            print(letter, analysis.dip_line(r))
+            print(letter, summary.dip_line(r))

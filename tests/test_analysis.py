@@ -22,10 +22,11 @@ def test_wilson_interval_known_values():
 
 def test_find_dips_on_a_known_curve():
     tau = np.linspace(0, 3, 31)
-    # P = 1 - 0.6 exp(-((tau-1)/0.3)^2): depth 0.6, FWHM = 2 * 0.3 * sqrt(ln 2)
+    # P = 1 - 0.6 exp(-((tau-1)/0.3)^2): depth 0.6, FWHM = 2 * 0.3 * sqrt(ln 2); counts of 4000 runs
     p = 1 - 0.6 * np.exp(-(((tau - 1.0) / 0.3) ** 2)) - 0.3 * np.exp(-(((tau - 2.4) / 0.2) ** 2))
-    orbit = 1 - p
-    dips = find_dips(tau, p, class_probs={"orbit_small": orbit, "chase_straight": 0 * p})
+    n = np.full(tau.size, 4000)
+    k = np.round(p * n)
+    dips = find_dips(tau, k, n, class_counts={"orbit_small": n - k, "chase_straight": 0 * k})
     assert len(dips) == 2
     d = dips[0]
     assert d["tau"] == pytest.approx(1.0)
@@ -33,17 +34,25 @@ def test_find_dips_on_a_known_curve():
     assert d["visibility"] == pytest.approx(0.6, abs=2e-3)
     assert d["width"] == pytest.approx(2 * 0.3 * np.sqrt(np.log(2)), rel=0.03)
     assert d["classes"] == ["orbit_small"]
+    assert d["significance"] < 0.01
     assert dips[1]["tau"] == pytest.approx(2.4) and not dips[1]["open"]
 
 
-def test_dip_at_the_edge_is_open_and_noise_is_no_dip():
+def test_dip_at_the_edge_is_open_unless_mirrored_and_a_wiggle_is_no_dip():
     tau = np.linspace(0, 2, 21)
-    p = np.where(tau < 0.5, 0.4, 0.95)
-    d = find_dips(tau, p)
-    # a flat floor from 0 to 0.4: the dip sits at the centre of its bottom
+    n = np.full(tau.size, 1000)
+    k = np.round(np.where(tau < 0.5, 0.4, 0.95) * n)
+    d = find_dips(tau, k, n)
+    # a flat floor from 0 to 0.4: the dip sits at the centre of its bottom, open at tau = 0
     assert len(d) == 1 and d[0]["open"] and d[0]["tau"] == pytest.approx(0.2)
-    flat = 0.9 + 0.02 * np.sin(7 * tau)
-    assert find_dips(tau, flat) == []
+    # P(tau) = P(-tau): the floor runs from -0.4 to 0.4, so the dip is at 0, twice as wide, closed
+    (m,) = find_dips(tau, k, n, symmetric=True)
+    assert m["tau"] == 0.0 and not m["open"] and m["mirrored"]
+    assert m["width"] == pytest.approx(2 * d[0]["width"], abs=1e-9)
+    (neg,) = find_dips(-tau[::-1], k[::-1], n)  # not mirrored: a dip at negative tau is kept
+    assert neg["tau"] == pytest.approx(-0.2) and neg["open"]
+    flat = np.round((0.9 + 0.02 * np.sin(7 * tau)) * n)  # significant, but shallower than MIN_DEPTH
+    assert find_dips(tau, flat, n) == []
 
 
 def _synthetic_sweep(codes):

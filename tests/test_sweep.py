@@ -380,20 +380,21 @@ def test_cpu_run_prints_no_cuda_warning_and_shows_its_result(tmp_path):
     assert "point C" in res.stdout and "tau/lambda_F" in res.stdout and "dip" in res.stdout
 
 
-def test_analysis_cli_prints_the_table_and_rejects_a_foreign_file(tiny_run, tmp_path):
-    res = subprocess.run([sys.executable, "-m", "hom.analysis", str(tiny_run)], capture_output=True, text=True,
+def test_summary_module_prints_the_table_and_rejects_a_foreign_file(tiny_run, tmp_path):
+    res = subprocess.run([sys.executable, "-m", "hom.summary", str(tiny_run)], capture_output=True, text=True,
                          cwd=ROOT, timeout=120)
     assert res.returncode == 0, res.stderr
     assert "tau/lambda_F" in res.stdout and "point C" in res.stdout
     bad = tmp_path / "bad.nc"
     bad.write_text("not netcdf")
-    res = subprocess.run([sys.executable, "-m", "hom.analysis", str(bad)], capture_output=True, text=True,
+    res = subprocess.run([sys.executable, "-m", "hom.summary", str(bad)], capture_output=True, text=True,
                          cwd=ROOT, timeout=120)
     assert res.returncode == 2 and "Traceback" not in res.stderr and res.stderr.count("\n") == 1
 
 
 def test_angle_axis_and_phase(tmp_path):
-    from hom.analysis import dip_table, summary_text
+    from hom.analysis import dip_table
+    from hom.summary import summary_text
 
     cfg = load_preset("tiny").with_overrides(launch={"angle_deg": [60, 90], "phase": "out"})
     assert cfg.angles == [60.0, 90.0]

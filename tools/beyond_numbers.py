@@ -17,33 +17,41 @@ from hom.params import Bath
 DATA = Path(__file__).resolve().parents[1] / "data"
 
 
+def _counts(counts: dict) -> str:
+    return ", ".join(f"{k} {n}" for k, n in counts.items() if n) or "—"
+
+
 def dip_map_numbers():
     ds = analysis.open_sweep(DATA / "dip_map.nc")
     rows = analysis.dip_table(ds)
     table = dipmap.map_table(ds, rows)
-    print("| C | points | with a dip | visibility > 0.5 | median dips | family of the most visible dip |")
-    print("|---|---|---|---|---|---|")
+    print("| C | points | with a dip | visibility > 0.5 | median dips | above 20 % at some τ (the paper's markers) "
+          "| family of the most visible dip |")
+    print("|---|---|---|---|---|---|---|")
     for drag, v in dipmap.where_dips_live(table).items():
-        fams = ", ".join(f"{k} {n}" for k, n in v["families"].items())
-        print(f"| {drag:g} | {v['points']} | {v['with_dip']} | {v['visibility_above_half']} | {v['median_dips']:g} | {fams} |")
-    print("\n| C | β range | points | with a dip | visibility > 0.5 | most visible filled by |")
-    print("|---|---|---|---|---|---|")
+        print(f"| {drag:g} | {v['points']} | {v['with_dip']} | {v['visibility_above_half']} | {v['median_dips']:g} | "
+              f"{_counts(v['seen'])} | {_counts(v['families'])} |")
+    print("\n| C | β range | points | with a dip | visibility > 0.5 | above 20 % at some τ (the paper's markers) "
+          "| most visible dip filled by |")
+    print("|---|---|---|---|---|---|---|")
     for drag in sorted({float(c) for c in table.drag.values}):
         for lo, hi in ((3, 5), (5, 10), (10, 20), (20, 26)):
             sel = np.flatnonzero(np.isclose(table.drag.values, drag) & (table.beta.values >= lo - 1e-9)
                                  & (table.beta.values < hi))
             sub = table.isel(point=sel)
             fams = [dipmap.FAMILY_CODES[int(f)] for f in sub.deepest_family.values]
-            count = ", ".join(f"{f} {fams.count(f)}" for f in dipmap.FAMILY_CODES if fams.count(f))
+            count = _counts({f: fams.count(f) for f in dipmap.FAMILY_CODES})
             print(f"| {drag:g} | [{lo}, {hi}) | {sub.sizes['point']} | {int((sub.n_dips > 0).sum())} | "
-                  f"{int((sub.deepest_visibility > 0.5).sum())} | {count} |")
-    print("\n| point | β | dips (τ: visibility ± error, filled by) |")
-    print("|---|---|---|")
+                  f"{int((sub.deepest_visibility > 0.5).sum())} | {_counts(dipmap.seen_counts(sub))} | {count} |")
+    print("\n| point | β | above 20 % at some τ | dips (τ: visibility ± error, filled by) |")
+    print("|---|---|---|---|")
+    seen = analysis.classes_seen(ds)
     for letter in dipmap.PAPER_LETTERS:
         mine = [r for r in rows if r["point"] == letter and r["depth"] > 0]
         text = "; ".join(f"{r['tau']:.2f}: {r['visibility']:.2f} ± {r.get('visibility_error', np.nan):.2f}, "
                          f"{', '.join(c.replace('_', ' ') for c in r['classes']) or '—'}" for r in mine) or "none"
-        print(f"| {letter} | {float(table.beta.sel(point=letter)):.2f} | {text} |")
+        classes = ", ".join(c.replace("_", " ") for c in seen[letter]["classes"]) or "none"
+        print(f"| {letter} | {float(table.beta.sel(point=letter)):.2f} | {classes} | {text} |")
 
 
 def noise_numbers():
