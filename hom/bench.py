@@ -1,8 +1,9 @@
 """Benchmark: ``python -m hom.bench``.
 
 Times the engine on a HOM launch at point-C-like parameters (64 trajectories, every core) with
-the brute-force history sum and with the tiered sum, and the plain-numpy reference of
-hom.reference at the same dt and history window, all in one run. Reports the median of
+the default history rule (Gauss-Legendre panels, shared predictor) and the two reference rules
+(brute force, Gregory tiers), and the plain-numpy reference of hom.reference at the same dt and
+history window, all in one run. Reports the median of
 repeats: trajectories/s (for a t = 250 run), per core, history terms/s, ns per term, the share
 of wall time spent in the step kernel, the ratio to numpy, and the fraction of the CPU's peak
 double-precision rate the terms reach (FLOPS_PER_TERM). ``--breakdown`` adds what each piece
@@ -31,8 +32,11 @@ from hom.paper import PAPER_POINTS
 from hom.params import from_bath
 from hom.reference import ReferenceWalkers
 
-DESCRIPTION = ("Time the engine (brute-force and tiered history sums) and the plain-numpy reference at point C; "
-               "report medians of repeats: trajectories/s, history terms/s, ns per term, kernel share.")
+DESCRIPTION = ("Time the engine (the default Gauss rule and the brute-force and tiered reference rules) and the "
+               "plain-numpy reference on a point-C-like droplet; report medians of repeats: trajectories/s, "
+               "history terms/s, ns per term, kernel share.")
+#: The rows of the table: the brute-force and tiered reference rules, and the default rule.
+PATHS = ("brute", "tiers", "gauss")
 #: The bench's droplet stays at the paper's printed d_hat of point C, so timings compare across versions.
 BENCH_D_HAT = 0.13
 
@@ -111,8 +115,19 @@ def time_engine(p, pos, vel, numerics: Numerics, *, steps: int, threads: int, de
             walls.append(time.perf_counter() - t0)
             kernel.append(max(k_times))
     plan = ens_list[0].plan
-    terms = 2 * pos.shape[1] ** 2 * plan.terms_per_source  # 2 Heun stages x droplet pairs
-    return statistics.median(walls[1:]), statistics.median(kernel[1:]) / statistics.median(walls[1:]), terms, plan
+    return (statistics.median(walls[1:]), statistics.median(kernel[1:]) / statistics.median(walls[1:]),
+            terms_per_step(numerics, plan, pos.shape[1]), plan)
+
+
+def terms_per_step(numerics: Numerics, table, n_drop: int) -> float:
+    """History terms one trajectory sums per step: both Heun stages over every node and droplet
+    pair, or with the shared predictor the corrector's every node and the predictor's near ones
+    (padding not counted)."""
+    pairs = n_drop * n_drop
+    if numerics.shares and n_drop == 2:
+        near = float(np.mean([(table.weight[r, : table.near[r]] != 0).sum() for r in range(table.period)]))
+        return pairs * (table.terms_per_source + near)
+    return 2 * pairs * table.terms_per_source
 
 
 def time_reference(p, pos, vel, numerics: Numerics, *, steps: int, repeats: int) -> float:
@@ -143,7 +158,7 @@ def time_probes(p, pos, vel, numerics: Numerics, kernels: dict, *, repeats: int,
     structs = structs or {}
     quads = {name: structs[name](ens.quadrature) if name in structs else ens.quadrature for name in kernels}
     outs = {name: wp.zeros((ens.n_traj, ens.n_drop), dtype=wp.vec2d, device="cpu") for name in kernels}
-    count = ens.plan.residue_terms()[0]  # real terms per source at each residue (no padding)
+    count = ens.plan.real  # real terms per source at each residue (no padding)
     steps = ens.step - np.arange(calls)
     terms = ens.n_traj * ens.n_drop ** 2 * int(count[steps % ens.plan.period].sum())
     walls: dict[str, list[float]] = {name: [] for name in kernels}
@@ -189,7 +204,7 @@ def print_breakdown(rows: dict[str, dict]) -> None:
 def add_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--trajectories", type=int, default=64, metavar="N",
                     help="trajectories per timed batch, launched near the crossing at point C")
-    ap.add_argument("--steps", type=int, default=1280, metavar="N", help="engine steps per repeat (tiered path)")
+    ap.add_argument("--steps", type=int, default=1280, metavar="N", help="engine steps per repeat (the gauss and tiers paths)")
     ap.add_argument("--brute-steps", type=int, default=320, metavar="N", help="engine steps per repeat (brute-force path)")
     ap.add_argument("--reference-steps", type=int, default=6, metavar="N",
                     help="steps of the numpy reference per repeat; it is slow")
@@ -202,7 +217,7 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--history", type=float, default=Numerics().history,
                     help="memory window of the history sum [T_F M_e]")
     ap.add_argument("--tol", type=float, default=Numerics().tol,
-                    help="tolerance of the tiered quadrature")
+                    help="tolerance of the history rules")
     ap.add_argument("--no-reference", action="store_true", help="skip the plain-numpy reference")
     ap.add_argument("--scaling", action="store_true",
                     help="also time 100, 1000 and 10000 trajectories per batch (cost per trajectory)")
@@ -240,11 +255,12 @@ def run(args: argparse.Namespace) -> int:
                "dt": args.dt, "history": args.history, "params": p.as_dict()}
     peak, cpu = cpu_peak_flops(threads)
     results["cpu"] = cpu
-    print(f"hom.bench: point C (kappa={p.kappa:.3f}, beta={p.beta:.3f}, alpha_hat={p.alpha_hat:.4f}), "
+    print(f"hom.bench: the bench's pinned point-C-like droplet (d_hat {BENCH_D_HAT}, a_A sqrt 2: kappa={p.kappa:.3f}, "
+          f"beta={p.beta:.3f}, alpha_hat={p.alpha_hat:.4f}; a sweep's point C is d_hat 0.126, a_A 1.7), "
           f"{args.trajectories} trajectories, dt={args.dt:g}, history={args.history:g}, "
           f"device={args.device}, threads={threads}")
     rows = {}
-    for label, tiers, bessel in (("brute", "brute", "exact"), ("tiered", "auto", "table")):
+    for label, tiers, bessel in (("brute", "brute", "exact"), ("tiers", "auto", "table"), ("gauss", "gauss", "table")):
         num = dataclasses.replace(numerics, tiers=tiers, bessel=bessel)
         steps = args.brute_steps if label == "brute" else args.steps
         wall, share, terms, plan = time_engine(p, pos, vel, num, steps=steps, threads=threads,
@@ -267,7 +283,7 @@ def run(args: argparse.Namespace) -> int:
                              trajectories_per_s_t250=1.0 / (ref_traj_step * t_end / args.dt),
                              terms_per_s=rows["brute"]["terms_per_traj_step"] / ref_traj_step,
                              ns_per_term=1e9 * ref_traj_step / rows["brute"]["terms_per_traj_step"])
-        for label in ("brute", "tiered"):
+        for label in PATHS:
             rows[label]["ratio_to_numpy"] = ref_traj_step / rows[label]["traj_step_s"]
     results["rows"] = rows
     results["peak_flops"] = peak
@@ -283,11 +299,11 @@ def run(args: argparse.Namespace) -> int:
               f"{100 * r.get('kernel_share', float('nan')):9.1f} "
               f"{(ratio if ratio else float('nan')):8.1f} "
               f"{(100 * frac if frac else float('nan')):9.2f}%")
-    for label in ("brute", "tiered"):
+    for label in PATHS:
         r = rows[label]
         print(f"ceiling ({label}): {r['ceiling_terms_per_s']:.3g} terms/s = {peak:.3g} flop/s ({cpu}) / "
               f"{r['flops_per_term']:.0f} flop per term")
-    for label in ("brute", "tiered"):
+    for label in PATHS:
         print(f"{label} plan: {rows[label]['plan']}")
     if args.scaling:
         num = Numerics(dt=args.dt, history=args.history)

@@ -102,66 +102,88 @@ def flag_attrs() -> dict:
     }
 
 
-def _line_deviation(points: np.ndarray) -> np.ndarray:
-    """RMS distance of points [n, time, 2] from their least-squares straight line."""
-    centred = points - points.mean(axis=1, keepdims=True)
-    cov = np.einsum("nti,ntj->nij", centred, centred) / points.shape[1]
-    smallest = np.linalg.eigvalsh(cov)[:, 0]
+def _rows(x) -> np.ndarray:
+    """x [n, ..., time] as a C-contiguous array: every reduction below runs along its last axis,
+    one row at a time, so a trajectory's numbers never depend on the batch it came in."""
+    return np.ascontiguousarray(x, dtype=float)
+
+
+def _mean(x: np.ndarray) -> np.ndarray:
+    """Mean over the last (time) axis, row by row."""
+    x = _rows(x)
+    return x.sum(axis=-1) / x.shape[-1]
+
+
+def _line_deviation(px: np.ndarray, py: np.ndarray) -> np.ndarray:
+    """RMS distance of points (px, py) [n, time] from their least-squares straight line: the
+    square root of the smaller eigenvalue of their covariance (closed form for 2 x 2)."""
+    cx = px - _mean(px)[:, None]
+    cy = py - _mean(py)[:, None]
+    sxx, syy, sxy = _mean(cx * cx), _mean(cy * cy), _mean(cx * cy)
+    largest = 0.5 * (sxx + syy) + np.sqrt(np.maximum(0.25 * (sxx - syy) ** 2 + sxy * sxy, 0.0))
+    # the smaller eigenvalue as det / largest: no cancellation for a nearly straight line
+    smallest = (sxx * syy - sxy * sxy) / np.maximum(largest, 1e-300)
     return np.sqrt(np.maximum(smallest, 0.0))
 
 
-def _turn_rate(vel: np.ndarray) -> np.ndarray:
-    """Mean turning rate [rad per sample] of the direction of velocities [n, time, 2]: the
+def _turn_rate(vx: np.ndarray, vy: np.ndarray) -> np.ndarray:
+    """Mean turning rate [rad per sample] of the direction of velocities (vx, vy) [n, time]: the
     least-squares slope of the unwrapped heading, which an oscillation about a steady turn does
     not bias the way a net turn between two instants is."""
-    angle = np.unwrap(np.arctan2(vel[..., 1], vel[..., 0]), axis=1)
+    angle = np.unwrap(np.arctan2(vy, vx), axis=1)
     k = np.arange(angle.shape[1]) - 0.5 * (angle.shape[1] - 1)
-    return np.abs((angle - angle.mean(axis=1, keepdims=True)) @ k / np.dot(k, k))
+    return np.abs(_rows((angle - _mean(angle)[:, None]) * k).sum(axis=-1) / np.dot(k, k))
 
 
-def _lead(rel: np.ndarray, com: np.ndarray, *, about_mean: bool = False) -> np.ndarray:
-    """RMS component of the pair axis rel [n, time, 2] along the net COM displacement: how far
-    one droplet leads the other along the line of travel (its sign flips with the labels, its
-    RMS does not). ``about_mean``: the RMS about its mean (unequal droplets: a steady lead is
-    the mode itself, only its oscillation breaks the symmetry)."""
-    track = com[:, -1] - com[:, 0]
-    track = track / np.maximum(np.linalg.norm(track, axis=-1, keepdims=True), 1e-300)
-    along = np.einsum("nti,ni->nt", rel, track)
+def _lead(rx, ry, cx, cy, *, about_mean: bool = False) -> np.ndarray:
+    """RMS component of the pair axis (rx, ry) [n, time] along the net COM displacement of
+    (cx, cy): how far one droplet leads the other along the line of travel (its sign flips with
+    the labels, its RMS does not). ``about_mean``: the RMS about its mean (unequal droplets: a
+    steady lead is the mode itself, only its oscillation breaks the symmetry)."""
+    tx, ty = cx[:, -1] - cx[:, 0], cy[:, -1] - cy[:, 0]
+    norm = np.maximum(np.hypot(tx, ty), 1e-300)
+    along = rx * (tx / norm)[:, None] + ry * (ty / norm)[:, None]
     if about_mean:
-        along = along - along.mean(axis=1, keepdims=True)
-    return np.sqrt(np.mean(along * along, axis=1))
+        along = along - _mean(along)[:, None]
+    return np.sqrt(_mean(along * along))
 
 
 def _centre(pos: np.ndarray, vel: np.ndarray, unequal: bool):
-    """The pair's centre and its velocity [n, time, 2]. Equal droplets: the midpoint. Unequal
-    droplets: the point both circle with one angular velocity in an orbit, at distances in the
-    ratio of their speeds, c = (s2 r1 + s1 r2) / (s1 + s2) with s_i droplet i's mean speed over
-    the window (docs/model.md section 6); for a pair translating together any weights agree."""
+    """The pair's centre and its velocity (x, y, vx, vy) [n, time] from pos, vel [n, 2, time,
+    2]. Equal droplets: the midpoint. Unequal droplets: the point both circle with one angular
+    velocity in an orbit, at distances in the ratio of their speeds, c = (s2 r1 + s1 r2) /
+    (s1 + s2) with s_i droplet i's mean speed over the window (docs/model.md section 6); for a
+    pair translating together any weights agree."""
     if not unequal:
-        return 0.5 * (pos[:, 0] + pos[:, 1]), 0.5 * (vel[:, 0] + vel[:, 1])
-    s = np.linalg.norm(vel, axis=-1).mean(axis=2)  # [n, droplet]
-    w1 = (s[:, 1] / np.maximum(s.sum(axis=1), 1e-300))[:, None, None]
-    return w1 * pos[:, 0] + (1.0 - w1) * pos[:, 1], w1 * vel[:, 0] + (1.0 - w1) * vel[:, 1]
+        return tuple(0.5 * (a[:, 0, :, c] + a[:, 1, :, c]) for a in (pos, vel) for c in (0, 1))
+    s0, s1 = (_mean(np.hypot(vel[:, k, :, 0], vel[:, k, :, 1])) for k in (0, 1))
+    w1 = (s1 / np.maximum(s0 + s1, 1e-300))[:, None]
+    return tuple(w1 * a[:, 0, :, c] + (1.0 - w1) * a[:, 1, :, c] for a in (pos, vel) for c in (0, 1))
 
 
 def window_features(pos: np.ndarray, vel: np.ndarray, sample_dt: float, *, unequal: bool = False) -> dict[str, np.ndarray]:
     """The features the rules read, per trajectory, for one window; pos, vel [n, 2, time, 2]
     sampled every sample_dt [T_F M_e]. Lengths in 1/k_F; ``turn_rate`` in rad / (T_F M_e).
-    ``unequal``: droplets of different sizes (the centre and the lead of :func:`_centre`, :func:`_lead`)."""
-    rel = pos[:, 1] - pos[:, 0]
-    d = np.linalg.norm(rel, axis=-1)
-    com, com_vel = _centre(pos, vel, unequal)
-    heading = com_vel / np.maximum(np.linalg.norm(com_vel, axis=-1, keepdims=True), 1e-300)
-    axis = rel / np.maximum(d[..., None], 1e-300)
-    drop_speed = 0.5 * (np.linalg.norm(vel[:, 0], axis=-1) + np.linalg.norm(vel[:, 1], axis=-1)).mean(axis=1)
+    ``unequal``: droplets of different sizes (the centre and the lead of :func:`_centre`, :func:`_lead`).
+    Every reduction runs over time, row by row (:func:`_rows`), so the features of a trajectory
+    are the same in any batch."""
+    rx, ry = _rows(pos[:, 1, :, 0] - pos[:, 0, :, 0]), _rows(pos[:, 1, :, 1] - pos[:, 0, :, 1])
+    d = _rows(np.hypot(rx, ry))
+    cx, cy, cvx, cvy = (_rows(a) for a in _centre(pos, vel, unequal))
+    com_speed = np.hypot(cvx, cvy)
+    safe_speed = np.maximum(com_speed, 1e-300)
+    safe_d = np.maximum(d, 1e-300)
+    cos = np.abs((cvx / safe_speed) * (rx / safe_d) + (cvy / safe_speed) * (ry / safe_d))
+    drop_speed = _mean(0.5 * (np.hypot(vel[:, 0, :, 0], vel[:, 0, :, 1]) + np.hypot(vel[:, 1, :, 0], vel[:, 1, :, 1])))
+    d_max, d_min = d.max(axis=1), d.min(axis=1)
     return {
-        "d_first": d[:, 0], "d_last": d[:, -1], "d_max": d.max(axis=1), "d_min": d.min(axis=1),
-        "d_mean": d.mean(axis=1), "d_midrange": 0.5 * (d.max(axis=1) + d.min(axis=1)),
-        "com_speed_fraction": np.linalg.norm(com_vel, axis=-1).mean(axis=1) / np.maximum(drop_speed, 1e-300),
-        "cos": np.abs(np.einsum("nti,nti->nt", heading, axis)).mean(axis=1),
-        "com_line_deviation": _line_deviation(com),
-        "lead": _lead(rel, com, about_mean=unequal),
-        "turn_rate": _turn_rate(com_vel) / sample_dt,
+        "d_first": d[:, 0], "d_last": d[:, -1], "d_max": d_max, "d_min": d_min,
+        "d_mean": _mean(d), "d_midrange": 0.5 * (d_max + d_min),
+        "com_speed_fraction": _mean(com_speed) / np.maximum(drop_speed, 1e-300),
+        "cos": _mean(cos),
+        "com_line_deviation": _line_deviation(cx, cy),
+        "lead": _lead(rx, ry, cx, cy, about_mean=unequal),
+        "turn_rate": _turn_rate(cvx, cvy) / sample_dt,
     }
 
 
@@ -219,19 +241,10 @@ def explain(pos, vel, *, sample_dt: float, unequal: bool = False) -> list[dict]:
 
 def classify(pos, vel, *, sample_dt: float, status=None, unequal: bool = False,
              noisy: bool = False) -> dict[str, np.ndarray]:
-    """Classify pairs from late-time samples; see :func:`classify_batch` for the arrays.
-
-    Trajectories are classified one at a time, so a result never depends on the batch it came
-    in (numpy's reductions sum in an order that depends on the array's shape).
-    """
-    pos = np.asarray(pos, dtype=float)
-    vel = np.asarray(vel, dtype=float)
-    if pos.ndim != 4 or pos.shape[1] != 2 or pos.shape[-1] != 2 or pos.shape[2] < 8:
-        raise ValueError(f"classify needs [trajectory, 2, time>=8, 2] samples, got {pos.shape}")
-    status = np.zeros(len(pos), dtype=int) if status is None else np.asarray(status)
-    rows = [classify_batch(pos[k:k + 1], vel[k:k + 1], sample_dt=sample_dt, status=status[k:k + 1], unequal=unequal,
-                           noisy=noisy) for k in range(len(pos))]
-    return {key: np.concatenate([r[key] for r in rows]) for key in rows[0]} if rows else {}
+    """Classify pairs from late-time samples; see :func:`classify_batch` for the arrays (the
+    whole batch at once: every feature is computed row by row, so a result never depends on the
+    batch it came in)."""
+    return classify_batch(pos, vel, sample_dt=sample_dt, status=status, unequal=unequal, noisy=noisy)
 
 
 def classify_batch(pos, vel, *, sample_dt: float, status=None, unequal: bool = False,

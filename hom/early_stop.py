@@ -148,6 +148,40 @@ def partner_envelope(d: np.ndarray, partner_speed: np.ndarray, beta: float, alph
     return beta * BESSEL_ENVELOPE * (w * np.exp(-z) * damping / np.sqrt(rho)).sum(axis=1)
 
 
+#: The envelope's table (:func:`partner_envelope_bound`): separations from STOP_MIN_DISTANCE
+#: every ENVELOPE_TABLE_STEP up to ENVELOPE_TABLE_FINE [1/k_F], then ENVELOPE_TABLE_COARSE nodes
+#: spaced geometrically up to ENVELOPE_TABLE_MAX (beyond it: computed).
+ENVELOPE_TABLE_STEP = 0.25
+ENVELOPE_TABLE_FINE = 316.0
+ENVELOPE_TABLE_COARSE = 200
+ENVELOPE_TABLE_MAX = 2048.0
+
+
+@functools.lru_cache(maxsize=256)
+def _envelope_table(partner_speed: float, beta: float, alpha_hat: float, memory: float, history: float):
+    d = np.concatenate([np.arange(STOP_MIN_DISTANCE, ENVELOPE_TABLE_FINE, ENVELOPE_TABLE_STEP),
+                        np.geomspace(ENVELOPE_TABLE_FINE, ENVELOPE_TABLE_MAX, ENVELOPE_TABLE_COARSE)])
+    return d, partner_envelope(d, np.full(d.size, partner_speed), beta, alpha_hat, memory, history)
+
+
+def partner_envelope_bound(d: np.ndarray, partner_speed: float, beta: float, alpha_hat: float, memory: float,
+                           history: float) -> np.ndarray:
+    """An upper bound on :func:`partner_envelope` at separations d [n] >= STOP_MIN_DISTANCE, read
+    from a table per parameters: the envelope decreases with d (rho = max(d - V z, 2) grows with
+    it, and the damping and 1/sqrt(rho) fall), so its value at the table's node just below d
+    bounds it. Beyond the table it is computed."""
+    grid, table = _envelope_table(float(partner_speed), float(beta), float(alpha_hat), float(memory), float(history))
+    d = np.asarray(d, dtype=float)
+    k = np.searchsorted(grid, d, side="right") - 1
+    inside = (k >= 0) & (d <= grid[-1])
+    out = np.empty(d.shape)
+    out[inside] = table[k[inside]]
+    if not inside.all():
+        out[~inside] = partner_envelope(d[~inside], np.full(int((~inside).sum()), partner_speed), beta, alpha_hat,
+                                        memory, history)
+    return out
+
+
 def largest_partner_force(beta: float, alpha_hat: float, memory: float) -> float:
     """F_max of step 4: |J_1| <= 0.59 and 2 c rho |J_0| e^(-c rho^2) <= sqrt(2 c) e^(-1/2) with
     c = alpha_hat / (z + eps) <= alpha_hat M_e, under int e^-z dz = 1."""
@@ -165,8 +199,7 @@ def pending_changes(d_lo: np.ndarray, w_lo: np.ndarray, params, history: float):
         change, turn = [], []
         for i, r in enumerate(responses):
             j = 1 - i
-            a = partner_envelope(d_lo, np.full(np.size(d_lo), speeds[j]), drops.beta[i][j], drops.alpha_hat,
-                                 drops.memory, history)
+            a = partner_envelope_bound(d_lo, speeds[j], drops.beta[i][j], drops.alpha_hat, drops.memory, history)
             impulse = np.where(floor > 0, 2.0 * a / floor, np.inf)
             f_max = largest_partner_force(drops.beta[i][j], drops.alpha_hat, drops.memory)
             change.append(2.0 * (r.sideways + r.inline) * impulse + f_max * (r.sideways_tail + r.inline_tail))

@@ -18,8 +18,8 @@ from hom.device import default_threads, init_warp
 from hom.errors import ParameterError
 from hom.kernels import status as status_codes
 from hom.kernels import walker
-from hom.numerics import (DEFAULT_BESSEL, DEFAULT_DT, DEFAULT_HISTORY, DEFAULT_TIERS, DEFAULT_TOL,
-                          SPEED_LIMIT_FACTOR, Numerics, record_schedule)
+from hom.numerics import (DEFAULT_BESSEL, DEFAULT_DT, DEFAULT_HISTORY, DEFAULT_PREDICTOR, DEFAULT_TIERS,
+                          DEFAULT_TOL, SHARED_GUARD, SPEED_LIMIT_FACTOR, Numerics, record_schedule)
 from hom.params import DropletParams, ModelParams
 from hom.history import quadrature_struct
 
@@ -90,6 +90,13 @@ class Ensemble:
         self.force0 = wp.zeros((n_traj, n_drop), dtype=wp.vec2d, device=dev)
         self.pos_pred = wp.zeros_like(self.force0)
         self.vel_pred = wp.zeros_like(self.force0)
+        # the corrector's far sums, their Jacobians and where they were taken (shared predictor)
+        self.far_sum = wp.zeros_like(self.force0)
+        self.far_jac = wp.zeros((n_traj, n_drop), dtype=wp.mat22d, device=dev)
+        self.far_at = wp.zeros_like(self.force0)
+        self.far_valid = wp.zeros(n_traj, dtype=int, device=dev)
+        # the shared predictor is written for pairs (the HOM experiment); other counts sum in full
+        self.share = int(numerics.shares and n_drop == 2)
         self.status = wp.zeros(n_traj, dtype=int, device=dev)
         flips = np.zeros((n_traj, n_drop), dtype=np.int32) if split_flip is None else split_flip
         self.split_flip = wp.array(np.asarray(flips, dtype=np.int32), dtype=int, device=dev)
@@ -128,9 +135,10 @@ class Ensemble:
                 dim=self.n_traj,
                 inputs=[
                     self.pos, self.vel, self.hist, self.force0, self.pos_pred, self.vel_pred,
+                    self.far_sum, self.far_jac, self.far_at, self.far_valid,
                     self.status, self.split_flip, self.split_done, self.step, n_steps,
-                    self._kappa, self._beta, self._quadrature, self.speed_limit, self.split_halfwidth,
-                    self.noise_key, self.noise_sigma,
+                    self._kappa, self._beta, self._quadrature, self.share, SHARED_GUARD, self.speed_limit,
+                    self.split_halfwidth, self.noise_key, self.noise_sigma,
                 ],
                 device=self.device,
                 record_cmd=True,
@@ -169,6 +177,17 @@ class Ensemble:
                   device=self.device)
         return out.numpy()
 
+    def predictor_force(self) -> np.ndarray:
+        """Wave force [trajectory, droplet, 2] now as the next (shared) predictor takes it: the
+        previous corrector's far nodes with their Jacobian, the near nodes afresh (in full where
+        those are not valid or the position moved beyond the guard)."""
+        out = wp.zeros((self.n_traj, self.n_drop), dtype=wp.vec2d, device=self.device)
+        self.stamp_now()
+        wp.launch(walker.evaluate_predictor_push, dim=(self.n_traj, self.n_drop),
+                  inputs=[self.pos, self.hist, self.step, self._quadrature, self.far_sum, self.far_jac, self.far_at,
+                          self.far_valid, SHARED_GUARD, out], device=self.device)
+        return out.numpy() * self._beta.numpy()[None, :, None]
+
     def wavefield(self, x, y, *, trajectory: int = 0, numerics: Numerics | None = None) -> np.ndarray:
         """Wave height h(x, y) [len(y), len(x)] of one trajectory now; x, y [1/k_F] 1-D grids."""
         xx, yy = np.meshgrid(np.asarray(x, float), np.asarray(y, float))
@@ -187,7 +206,7 @@ class Ensemble:
     @property
     def memory_bytes_per_trajectory(self) -> int:
         """Device memory per trajectory: the history ring dominates (16 bytes per droplet-step)."""
-        return 16 * self.n_drop * (self.plan.capacity + 6) + 4 * (1 + 2 * self.n_drop)
+        return 16 * self.n_drop * (self.plan.capacity + 12) + 4 * (2 + 2 * self.n_drop)
 
 
 def _run_shard(params, positions, velocities, numerics, device, marks, split_flip, split_halfwidth, early_stop,
@@ -307,6 +326,7 @@ def simulate(
     tiers=DEFAULT_TIERS,
     tol: float = DEFAULT_TOL,
     bessel: str = DEFAULT_BESSEL,
+    predictor: str = DEFAULT_PREDICTOR,
     record_every: float | None = None,
     device: str = "cpu",
     threads: int | None = None,
@@ -322,7 +342,7 @@ def simulate(
         velocities: the same shape in 1/(k_F T_F M_e); the droplets are already walking
             (straight past at the initial velocity).
         t_end: end time [T_F M_e], a multiple of dt.
-        dt, history, tiers, tol, bessel: the numerics (:class:`hom.numerics.Numerics`).
+        dt, history, tiers, tol, bessel, predictor: the numerics (:class:`hom.numerics.Numerics`).
         record_every: sampling of the returned trajectories [T_F M_e] (default: t = 0 and t_end).
         device, threads: Warp device; CPU threads (default every core).
         split_flip, split_halfwidth: the beam splitter (as :class:`Ensemble`).
@@ -332,7 +352,7 @@ def simulate(
         droplet, time), and ``status`` [trajectory] (0 ok, 1 diverged); the parameters and the
         numerics are attributes.
     """
-    numerics = Numerics(dt=dt, history=history, tiers=tiers, tol=tol, bessel=bessel)
+    numerics = Numerics(dt=dt, history=history, tiers=tiers, tol=tol, bessel=bessel, predictor=predictor)
     positions = np.asarray(positions, dtype=np.float64)
     velocities = np.asarray(velocities, dtype=np.float64)
     if positions.ndim == 2:

@@ -1,5 +1,5 @@
 """The kernels' history quadrature on a device: :class:`hom.kernels.walker.HistoryQuadrature`
-filled from a :class:`hom.quadrature.HistoryPlan`, and the coupling of the droplets' waves."""
+filled from a :class:`hom.lagrule.NodeTable`, and the coupling of the droplets' waves."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ from hom.errors import ParameterError
 from hom.kernels import lanes, walker
 from hom.numerics import BESSEL_TABLE_SPACING, Numerics, bessel_cubics
 from hom.params import DropletParams, ModelParams
-from hom.quadrature import HistoryPlan
+from hom.lagrule import NodeTable
 
 
 def coupling(params: ModelParams | DropletParams, phase=None, n_drop: int = 2):
@@ -29,19 +29,29 @@ def coupling(params: ModelParams | DropletParams, phase=None, n_drop: int = 2):
 EXP_TABLE_SIZE = int(lanes.EXP_PER_UNIT * lanes.EXP_CUT) + 1
 
 
-def quadrature_struct(plan: HistoryPlan, numerics: Numerics, params: ModelParams | DropletParams, device: str,
+def quadrature_struct(table: NodeTable, numerics: Numerics, params: ModelParams | DropletParams, device: str,
                       phase=None, n_drop: int = 2):
-    """The kernels' :class:`hom.kernels.walker.HistoryQuadrature` for a plan, on ``device``.
+    """The kernels' :class:`hom.kernels.walker.HistoryQuadrature` for a node table (packed in
+    blocks of lanes.LANES), on ``device``.
 
     phase: bounce sign of each droplet [droplet] (+1 in phase, -1 out of phase; default all +1).
     """
+    lanes_ = lanes.LANES
+    if np.any(table.count % lanes_) or np.any(table.near % lanes_):
+        raise ParameterError(f"the node table must come in blocks of {lanes_} nodes")
     q = walker.HistoryQuadrature()
-    count, lag, weight = plan.residue_terms(lanes=lanes.LANES)
-    q.period, q.width = plan.period, lag.shape[1] // lanes.LANES
-    q.blocks = wp.array(count // lanes.LANES, dtype=int, device=device)
-    q.weight = wp.array(weight.reshape(-1, lanes.LANES), dtype=wp.vec4d, device=device)
-    q.damp = wp.array((float(params.alpha_hat) * plan.inv_zeps[lag]).reshape(-1, lanes.LANES), dtype=wp.vec4d, device=device)
-    q.lag = wp.array(lag.reshape(-1, lanes.LANES), dtype=wp.vec4i, device=device)
+    q.period, q.width, q.stencil = table.period, table.base.shape[1] // lanes_, table.stencil
+    q.blocks = wp.array(table.count // lanes_, dtype=int, device=device)
+    q.near = wp.array(table.near // lanes_, dtype=int, device=device)
+    q.weight = wp.array(table.weight.reshape(-1, lanes_), dtype=wp.vec4d, device=device)
+    damp = float(params.alpha_hat) / (table.z + 1.0 / float(params.memory))
+    q.damp = wp.array(damp.reshape(-1, lanes_), dtype=wp.vec4d, device=device)
+    q.base = wp.array(table.base.reshape(-1, lanes_), dtype=wp.vec4i, device=device)
+    # coef[block * 4 + s] holds, lane by lane, the weight of stencil lag base + s (four per block)
+    stencil = np.zeros((table.base.size // lanes_, 4, lanes_))
+    blocks = table.coef.reshape(-1, lanes_, table.stencil)
+    stencil[:, : table.stencil, :] = np.transpose(blocks, (0, 2, 1))
+    q.coef = wp.array(stencil.reshape(-1, lanes_), dtype=wp.vec4d, device=device)
     q.dt = float(numerics.dt)
     q.exp_table = wp.array(np.exp(-np.arange(EXP_TABLE_SIZE) / lanes.EXP_PER_UNIT), dtype=wp.float64, device=device)
     if numerics.bessel == "table":

@@ -14,7 +14,8 @@ from scipy import special
 
 from hom.errors import ParameterError
 from hom.params import ModelParams
-from hom.quadrature import HistoryPlan, auto_tiers, history_plan
+from hom.lagrule import NodeTable, gauss_table
+from hom.quadrature import auto_tiers, history_plan
 
 #: Converged for class probabilities (docs/numerics.md, data/convergence): halving it changes none.
 DEFAULT_DT = 1.0 / 16.0
@@ -23,12 +24,23 @@ DEFAULT_DT = 1.0 / 16.0
 #: map's classes by 2.5 sigma; by the paired 120-run rule (docs/beyond.md, "Numerics across the
 #: map") the step is converged at 0.124, 0.13, 0.18, 0.196 and 0.22 kappa but not at 0.248 kappa.
 MAX_DT_PER_KAPPA = 0.2
-#: History quadrature: "auto" (tiers from the tolerance) or "brute" (every step).
-DEFAULT_TIERS = "auto"
-#: Target relative error of the tiered history sum against the brute-force sum. Set by what the
-#: class probabilities need (docs/numerics.md: 1e-4 moves 2-3 of 760 paired outcomes at C and
-#: F, at most 1.0 sigma, like any rounding change does; 2e-7 was the force-level choice).
+#: History quadrature: "gauss" (Gauss-Legendre panels on fixed lags, hom.lagrule: what sweeps
+#: use), and the two reference rules on the step grid, "auto" (Gregory tiers from the tolerance,
+#: hom.quadrature) and "brute" (every step).
+DEFAULT_TIERS = "gauss"
+#: Target relative force error of the history rule. Set by what the class probabilities need
+#: (docs/numerics.md: 1e-4 moved 2-3 of 760 paired outcomes at C and F for the tiers, at most
+#: 1.0 sigma, like any rounding change does). For "gauss" it sets the panels' error budget
+#: (tol / 100) and the window's cut, z = ln(1000 / tol).
 DEFAULT_TOL = 1e-4
+#: Heun's predictor: "shared" (the far nodes from the previous corrector, with their Jacobian:
+#: kernels/walker.py), "full" (summed afresh), or "auto": shared with the Gauss rule, full with
+#: the reference rules (so that they stay the plain Heun scheme they were checked as).
+DEFAULT_PREDICTOR = "auto"
+PREDICTORS = ("auto", "shared", "full")
+#: [1/k_F] The shared predictor sums afresh where the position moved farther than this from the
+#: corrector's prediction (its error is second order in that distance).
+SHARED_GUARD = 0.05
 #: Bessel functions in the history sum: "table" (cubic Hermite, spacing 1/32) or "exact".
 DEFAULT_BESSEL = "table"
 BESSEL_TABLE_SPACING = 1.0 / 32.0
@@ -47,7 +59,7 @@ GPU_LAUNCH_TRAJECTORIES = 65536
 DT_RANGE = (0.0, 0.5)
 HISTORY_RANGE = (1.0, 100.0)
 TOL_RANGE = (1e-14, 1e-2)
-TIERS = ("auto", "brute")
+TIERS = ("gauss", "auto", "brute")
 BESSEL = ("table", "exact")
 
 
@@ -55,10 +67,13 @@ BESSEL = ("table", "exact")
 class Numerics:
     """Integration settings.
 
-    dt: time step [T_F M_e]. history: memory window W [T_F M_e].
-    tiers: "auto" (coarser grids for older lags, chosen by ``tol``), "brute" (every step), or an
-    explicit tuple of (start z [T_F M_e], stride [steps]). tol: target relative force error of
-    "auto" against "brute". bessel: "table" (interpolated, error ~1e-9) or "exact" (~1e-13).
+    dt: time step [T_F M_e]. history: memory window W [T_F M_e] (the most any rule reads).
+    tiers: "gauss" (Gauss-Legendre panels on fixed lags, hom.lagrule), or a reference rule on
+    the step grid: "auto" (Gregory tiers, coarser for older lags, chosen by ``tol``), "brute"
+    (every step), or an explicit tuple of (start z [T_F M_e], stride [steps]). tol: target
+    relative force error. bessel: "table" (interpolated, error ~1e-9) or "exact" (~1e-13).
+    predictor: "shared" (Heun's predictor reuses the corrector's far nodes), "full", or "auto"
+    (shared for "gauss", full for the reference rules: :attr:`shares`).
     The brute-force reference is ``Numerics(tiers="brute", bessel="exact")``.
     """
 
@@ -67,6 +82,7 @@ class Numerics:
     tiers: str | tuple = DEFAULT_TIERS
     tol: float = DEFAULT_TOL
     bessel: str = DEFAULT_BESSEL
+    predictor: str = DEFAULT_PREDICTOR
 
     def __post_init__(self):
         lo, hi = DT_RANGE
@@ -77,18 +93,30 @@ class Numerics:
             raise ParameterError(f"history = {self.history!r} is out of range; allowed [{lo:g}, {hi:g}]")
         if not (isinstance(self.tiers, (tuple, list)) or self.tiers in TIERS):
             raise ParameterError(f"tiers = {self.tiers!r} is not allowed; allowed: {', '.join(TIERS)}, or (z, stride) pairs")
+        if self.predictor not in PREDICTORS:
+            raise ParameterError(f"predictor = {self.predictor!r} is not allowed; allowed: {', '.join(PREDICTORS)}")
         if self.bessel not in BESSEL:
             raise ParameterError(f"bessel = {self.bessel!r} is not allowed; allowed: {', '.join(BESSEL)}")
         lo, hi = TOL_RANGE
         if not (math.isfinite(self.tol) and lo <= self.tol <= hi):
             raise ParameterError(f"tol = {self.tol!r} is out of range; allowed [{lo:g}, {hi:g}]")
 
-    def plan(self, params: ModelParams) -> HistoryPlan:
+    @property
+    def shares(self) -> bool:
+        """Whether Heun's predictor takes the far nodes from the previous corrector."""
+        return self.predictor == "shared" or (self.predictor == "auto" and self.tiers == "gauss")
+
+    def plan(self, params: ModelParams, *, lanes: int = 4) -> NodeTable:
+        """The node table of this rule for a droplet of ``params`` (blocks of ``lanes`` nodes)."""
         tiers = self.tiers
+        speed = max(params.speed, 0.5)
+        if tiers == "gauss":
+            return gauss_table(dt=self.dt, speed=speed, memory=params.memory, tol=self.tol, window=self.history,
+                               lanes=lanes)
         if tiers == "auto":
-            tiers = auto_tiers(dt=self.dt, window=self.history, speed=max(params.speed, 0.5), tol=self.tol)
+            tiers = auto_tiers(dt=self.dt, window=self.history, speed=speed, tol=self.tol)
         try:
-            return history_plan(dt=self.dt, window=self.history, memory=params.memory, tiers=tiers)
+            return history_plan(dt=self.dt, window=self.history, memory=params.memory, tiers=tiers).table(lanes)
         except ValueError as exc:
             raise ParameterError(f"tiers: {exc}") from None
 

@@ -123,7 +123,7 @@ def run_numerics(cfg: SweepConfig, point: int) -> Numerics:
     point's own time step."""
     run = cfg.section("run")
     return Numerics(dt=cfg.points[point]["dt"], history=run["history"], tiers=run["tiers"], tol=run["tol"],
-                    bessel=run["bessel"])
+                    bessel=run["bessel"], predictor=run["predictor"])
 
 
 def step_per_kappa(point: dict) -> float:

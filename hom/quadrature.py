@@ -127,6 +127,16 @@ class HistoryPlan:
         parts = [f"z>={s * self.dt:.3g}: every {m} step(s)" for s, m in zip(self.tier_start, self.tier_stride)]
         return "; ".join(parts)
 
+    def table(self, lanes: int = 1):
+        """The tiers as the kernels read them: a :class:`hom.lagrule.NodeTable` of one-step
+        stencils (each node reads its own stored step), one residue per step modulo period."""
+        from hom.lagrule import NodeTable
+
+        count, lag, weight = self.residue_terms()
+        rows = [(lag[r, : count[r]].astype(int), np.ones((count[r], 1)), weight[r, : count[r]],
+                 self.dt * lag[r, : count[r]]) for r in range(self.period)]
+        return NodeTable.pack(self.dt, rows, stencil=1, lanes=lanes)
+
 
 def auto_tiers(*, dt: float, window: float, speed: float, tol: float = 1e-8) -> list[tuple[float, int]]:
     """Tiers [(start z, stride)] whose modelled error stays below tol (relative to the force).

@@ -60,10 +60,15 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "history": Key(_NUM, numerics.DEFAULT_HISTORY, "T_F M_e", _interval(numerics.HISTORY_RANGE, "[]"),
                        "memory window of the history sum", *numerics.HISTORY_RANGE),
         "tiers": Key(str, numerics.DEFAULT_TIERS, "", ", ".join(numerics.TIERS),
-                     "history quadrature (auto: tiered to tol)", choices=numerics.TIERS),
+                     "history rule (gauss: Gauss-Legendre panels on fixed lags; auto, brute: the reference rules "
+                     "on the step grid, Gregory tiers to tol and every step)", choices=numerics.TIERS),
         "tol": Key(_NUM, numerics.DEFAULT_TOL, "", _interval(numerics.TOL_RANGE, "[]"),
-                   "target relative force error of auto tiers (1e-4: converged for the classes, see the numerics page)",
-                   *numerics.TOL_RANGE),
+                   "target relative force error of the history rule (1e-4: converged for the classes, see the "
+                   "numerics page)", *numerics.TOL_RANGE),
+        "predictor": Key(str, numerics.DEFAULT_PREDICTOR, "", ", ".join(numerics.PREDICTORS),
+                         "Heun's predictor: shared (the far nodes from the previous corrector, with their "
+                         "Jacobian), full, or auto (shared with gauss, full with the reference rules)",
+                         choices=numerics.PREDICTORS),
         "bessel": Key(str, numerics.DEFAULT_BESSEL, "", ", ".join(numerics.BESSEL), "Bessel functions in the history sum",
                       choices=numerics.BESSEL),
         "device": Key(str, "cpu", "", "cpu, cuda:N", "Warp device"),

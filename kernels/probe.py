@@ -1,7 +1,7 @@
 """Warp device code for the per-term cost breakdown of the history sum (``hom bench --breakdown``).
 
-Each variant strips one more piece of the wave push (:func:`hom.kernels.walker.push_factor`
-summed by :func:`hom.kernels.walker.history_sum`), in this order: the damping exponential, the
+Each variant strips one more piece of the wave push (:func:`hom.kernels.quadrature.push_factor`
+summed by :func:`hom.kernels.sums.history_sum`), in this order: the damping exponential, the
 Bessel pair, the square root, the term itself (leaving the ring read and the weighted sum of
 the separations), the ring read (leaving the loop over the lag blocks and their weights). The
 differences between consecutive variants are what each piece costs inside the real summation
@@ -10,8 +10,8 @@ loop. Kernels only.
 
 import warp as wp
 
-from hom.kernels import walker
-from hom.kernels.walker import HistoryQuadrature
+from hom.kernels import sums, walker
+from hom.kernels.quadrature import HistoryQuadrature, push_radial
 
 wp.set_module_options(walker.MODULE_OPTIONS)
 
@@ -19,7 +19,7 @@ wp.set_module_options(walker.MODULE_OPTIONS)
 @wp.func
 def push_no_exp(rho: wp.vec4d, rho2: wp.vec4d, a: wp.vec4d, q: HistoryQuadrature) -> wp.vec4d:
     """push_factor without its damping exponential."""
-    return walker.push_radial(rho, a, q)
+    return push_radial(rho, a, q)
 
 
 @wp.func
@@ -65,10 +65,10 @@ def _probe(name, summed):
 
 #: The variants in stripping order, each a kernel (pos, hist, step, q, repeats, out).
 VARIANTS = {name: _probe(name, summed) for name, summed in {
-    "full": walker.history_force,
-    "no_exp": walker.history_sum(push_no_exp),
-    "no_bessel": walker.history_sum(push_no_bessel),
-    "no_sqrt": walker.history_sum(push_no_bessel, root=unrooted),
-    "read_only": walker.history_sum(push_unit, root=unrooted),
-    "loop_only": walker.history_sum(push_damping, gradient=False, root=unrooted),
+    "full": sums.history_force,
+    "no_exp": sums.history_sum(push_no_exp),
+    "no_bessel": sums.history_sum(push_no_bessel),
+    "no_sqrt": sums.history_sum(push_no_bessel, root=unrooted),
+    "read_only": sums.history_sum(push_unit, root=unrooted),
+    "loop_only": sums.history_sum(push_damping, gradient=False, root=unrooted),
 }.items()}

@@ -14,10 +14,10 @@ def test_bench_runs_and_reports_every_number(tmp_path):
                          capture_output=True, text=True, timeout=300, cwd=ROOT)
     assert res.returncode == 0, res.stderr
     data = json.loads(out.read_text())
-    for row in ("brute", "tiered", "numpy"):
+    for row in ("brute", "tiers", "gauss", "numpy"):
         assert data["rows"][row]["trajectories_per_s_t250"] > 0
     for key in ("terms_per_s", "kernel_share", "ratio_to_numpy", "ceiling_fraction"):
-        assert key in data["rows"]["tiered"]
+        assert key in data["rows"]["gauss"]
     assert "ceiling" in res.stdout and "x numpy" in res.stdout
 
 

@@ -261,3 +261,29 @@ def test_the_new_class_keeps_the_earlier_codes():
     assert attrs["flag_meanings"].split()[:8] == ["uncorrelated", "promenade_symmetric", "promenade_asymmetric",
                                                   "orbit_small", "orbit_large", "chase_circular", "chase_straight",
                                                   "unresolved"]
+
+
+def test_features_of_a_trajectory_do_not_depend_on_its_batch():
+    """The batch is classified at once; every feature is reduced row by row, so each trajectory's
+    numbers are bit for bit those it gets alone (and in any other batch)."""
+    from hom.classify import classify, window_features
+
+    rng = np.random.default_rng(5)
+    t = np.arange(240) * 0.25
+    n = 37
+    phase = rng.uniform(0, 2 * np.pi, n)[:, None]
+    radius = rng.uniform(3, 40, n)[:, None]
+    pos = np.empty((n, 2, t.size, 2))
+    pos[:, 0, :, 0] = radius * np.cos(0.05 * t + phase) + 0.3 * t
+    pos[:, 0, :, 1] = radius * np.sin(0.05 * t + phase)
+    pos[:, 1] = -pos[:, 0] + rng.normal(0, 0.1, (n, t.size, 2))
+    vel = np.gradient(pos, 0.25, axis=2)
+    for unequal in (False, True):
+        whole = window_features(pos, vel, 0.25, unequal=unequal)
+        codes = classify(pos, vel, sample_dt=0.25, unequal=unequal)["outcome"]
+        for k in (0, 17, 36):
+            alone = window_features(pos[k:k + 1], vel[k:k + 1], 0.25, unequal=unequal)
+            assert all(alone[key][0] == whole[key][k] for key in whole), k
+            assert classify(pos[k:k + 1], vel[k:k + 1], sample_dt=0.25, unequal=unequal)["outcome"][0] == codes[k]
+        part = window_features(pos[5:20], vel[5:20], 0.25, unequal=unequal)
+        assert all(np.array_equal(part[key], whole[key][5:20]) for key in whole)

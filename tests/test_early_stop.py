@@ -199,3 +199,16 @@ def test_receding_pair_stops_and_continues_straight():
     # the straight continuation stays within a small fraction of lambda_F of the integrated path
     np.testing.assert_allclose(stop[0], full[0], atol=0.05)
     assert stop[2].tolist() == [0]
+
+
+def test_tabulated_envelope_bounds_the_envelope_from_above():
+    """partner_envelope_bound reads a table at the node below d: since the envelope falls with
+    d, that is never below the envelope itself, and it is the envelope at the nodes."""
+    d = np.concatenate([np.linspace(60.0, 300.0, 977), [60.0, 61.0, 5000.0]])
+    v = np.full(d.size, POINT.speed)
+    exact = early_stop.partner_envelope(d, v, POINT.beta, POINT.alpha_hat, POINT.memory, 20.0)
+    table = early_stop.partner_envelope_bound(d, POINT.speed, POINT.beta, POINT.alpha_hat, POINT.memory, 20.0)
+    assert np.all(np.diff(exact[:977]) <= 0)  # the envelope falls with d
+    assert np.all(table >= exact)
+    assert table[-3] == exact[-3] and table[-2] == exact[-2] and table[-1] == exact[-1]
+    assert np.max(table[:977] / exact[:977]) < 1.05  # one node below costs at most a few per cent

@@ -1,0 +1,326 @@
+"""Warp device code: the history sums over a residue's blocks of nodes (hom.kernels.quadrature)
+for one droplet (history_sum: the push or the height, over all, the near or the far nodes) and
+for both droplets of a pair at once (near_pair, far_jacobian: each source's node positions
+interpolated once for both receivers, the far sum with its Jacobian). Functions only.
+"""
+
+import warp as wp
+
+from hom.kernels.lanes import bessel_pair4, exp_neg4, mat24d, sqrt4
+from hom.kernels.quadrature import (ALL, FAR, NEAR, HistoryQuadrature, all_damped, block_range, height_factor,
+                                    lane_sum, lanes_total, push_factor, separations, separations1, separations4,
+                                    source_sign, squares4)
+
+def history_sum(factor, *, gradient: bool = True, root=sqrt4, part: int = ALL):
+    """A @wp.func summing, over every droplet's past, ``factor(rho, rho2, a, q)`` (push_factor or
+    height_factor, four nodes per call) times the separation d = r - p (``gradient``: the wave
+    push) or alone (the height), rho = root(rho2) = |d|, over the residue's blocks of ``part``
+    (ALL, NEAR or FAR): one compiled function per term and stencil, so no runtime switch sits
+    in the inner loop (``root`` is there for hom.kernels.probe)."""
+
+    def over(separated):
+        @wp.func
+        def block(r: wp.vec2d, hist: wp.array3d(dtype=wp.vec2d), b: int, j: int, now: int, g: int,
+                  q: HistoryQuadrature):
+            """One block of droplet j's past at r: the separations d (rows x and y), |d|^2 and
+            root(|d|^2), four nodes at once."""
+            d = separated(r, hist, b, j, now, g, q)
+            rho2 = squares4(d)
+            return d, rho2, root(rho2)
+
+        @wp.func
+        def summed(b: int, i: int, r: wp.vec2d, hist: wp.array3d(dtype=wp.vec2d), step: int,
+                   q: HistoryQuadrature) -> wp.vec2d:
+            cap = hist.shape[2]
+            n_drop = hist.shape[1]
+            blocks = block_range(q, step, part)
+            first = blocks[0]
+            last = blocks[1]
+            now = step % cap
+            total = wp.vec2d(wp.float64(0.0), wp.float64(0.0))
+            if last <= first:
+                return total
+            zero4 = wp.vec4d(wp.float64(0.0))
+            # sources two at a time: one pass over the nodes serves both (weights, damping and
+            # stencils are the same, and eight independent lanes keep the core busy); each keeps
+            # its own sums, added in source order. An odd last source pairs with itself, its
+            # twin dropped.
+            for j0 in range(0, n_drop, 2):
+                j1 = wp.min(j0 + 1, n_drop - 1)
+                sx0 = zero4
+                sy0 = zero4
+                sx1 = zero4
+                sy1 = zero4
+                d0, s0, rho0 = block(r, hist, b, j0, now, first, q)
+                d1, s1, rho1 = block(r, hist, b, j1, now, first, q)
+                for g in range(first, last):
+                    # the next block's separations and square roots, a block ahead of their use:
+                    # the square root's latency then overlaps this block's work instead of
+                    # stalling it (the last block is read twice, the second time for nothing)
+                    g_next = wp.min(g + 1, last - 1)
+                    n0, ns0, nr0 = block(r, hist, b, j0, now, g_next, q)
+                    n1, ns1, nr1 = block(r, hist, b, j1, now, g_next, q)
+                    a = q.damp[g]
+                    w = q.weight[g]
+                    f0 = factor(rho0, s0, a, q)
+                    f1 = factor(rho1, s1, a, q)
+                    if wp.static(gradient):
+                        sx0 += wp.cw_mul(w, wp.cw_mul(f0, d0[0]))
+                        sy0 += wp.cw_mul(w, wp.cw_mul(f0, d0[1]))
+                        sx1 += wp.cw_mul(w, wp.cw_mul(f1, d1[0]))
+                        sy1 += wp.cw_mul(w, wp.cw_mul(f1, d1[1]))
+                    else:
+                        sx0 += wp.cw_mul(w, f0)
+                        sx1 += wp.cw_mul(w, f1)
+                    d0 = n0
+                    d1 = n1
+                    s0 = ns0
+                    s1 = ns1
+                    rho0 = nr0
+                    rho1 = nr1
+                total += source_sign(q, i, j0) * lane_sum(sx0, sy0)
+                if j1 != j0:
+                    total += source_sign(q, i, j1) * lane_sum(sx1, sy1)
+            return total
+
+        return summed
+
+    stepped = over(separations1)
+    interpolated = over(separations4)
+
+    @wp.func
+    def summed(b: int, i: int, r: wp.vec2d, hist: wp.array3d(dtype=wp.vec2d), step: int,
+               q: HistoryQuadrature) -> wp.vec2d:
+        """Sum over all droplets' pasts of the term at r for droplet i (i = -1: a point that is
+        no droplet), at absolute step ``step``.
+
+        Lag 0 is slot step % cap, where the caller has put the droplets' evaluation positions
+        (that slot held step - cap, beyond every lag); lag l >= 1 is slot (step - l) % cap
+        (``step`` >= cap). The nodes are those of residue step % q.period, four per block (see
+        HistoryQuadrature); each lane keeps its own partial sum. Each source droplet's sum enters
+        with the weight q.coupling[i, j] (q.source_weight[j] for a point that is no droplet).
+        Returns the summed term (gradient: the force / beta; else: h in x).
+        """
+        if q.stencil == 1:
+            return stepped(b, i, r, hist, step, q)
+        return interpolated(b, i, r, hist, step, q)
+
+    return summed
+
+
+def source_positions(stencil: int):
+    """A @wp.func: droplet j's positions at the four nodes of block g (rows x and y)."""
+    separated = separations(stencil)
+
+    @wp.func
+    def positions(hist: wp.array3d(dtype=wp.vec2d), b: int, j: int, now: int, g: int, q: HistoryQuadrature) -> mat24d:
+        return -separated(wp.vec2d(wp.float64(0.0), wp.float64(0.0)), hist, b, j, now, g, q)
+
+    return positions
+
+
+@wp.func
+def offsets4(r: wp.vec2d, p: mat24d) -> mat24d:
+    """r - p lane by lane (rows x and y)."""
+    return mat24d(r[0] - p[0, 0], r[0] - p[0, 1], r[0] - p[0, 2], r[0] - p[0, 3],
+                  r[1] - p[1, 0], r[1] - p[1, 1], r[1] - p[1, 2], r[1] - p[1, 3])
+
+
+@wp.func
+def curve1(j0: wp.float64, j1x: wp.float64, x2: wp.float64) -> wp.float64:
+    """(J0 - 2 J1x) / x^2 for one lane: its series below x^2 = 1/100 (curvature4)."""
+    small = x2 < wp.float64(0.01)
+    series = wp.float64(-0.125) + x2 * (wp.float64(1.0 / 96.0) - x2 * wp.float64(1.0 / 3072.0))
+    return wp.where(small, series, (j0 - wp.float64(2.0) * j1x) / wp.where(small, wp.float64(1.0), x2))
+
+
+@wp.func
+def curvature4(j0: wp.vec4d, j1x: wp.vec4d, rho2: wp.vec4d) -> wp.vec4d:
+    """(J0 - 2 J1x) / rho^2 lane by lane; below rho^2 = 1/100 its series -1/8 + rho^2/96 -
+    rho^4/3072, where the difference would cancel."""
+    return wp.vec4d(curve1(j0[0], j1x[0], rho2[0]), curve1(j0[1], j1x[1], rho2[1]),
+                    curve1(j0[2], j1x[2], rho2[2]), curve1(j0[3], j1x[3], rho2[3]))
+
+
+@wp.func
+def slope_term(d: mat24d, a: wp.vec4d, w: wp.vec4d, q: HistoryQuadrature):
+    """Four nodes' weighted push w f d and its Jacobian's lanes w (f I + g d d^T) (push_slope):
+    (sx, sy, jxx, jxy, jyy), or zeros where the damping makes every lane exactly 0."""
+    rho2 = squares4(d)
+    zero4 = wp.vec4d(wp.float64(0.0))
+    if all_damped(a, rho2):
+        return zero4, zero4, zero4, zero4, zero4
+    bp = bessel_pair4(sqrt4(rho2), q.bessel, q.inv_delta, q.x_table)
+    e = exp_neg4(wp.cw_mul(a, rho2), q.exp_table)
+    we = wp.cw_mul(w, e)
+    wf = wp.cw_mul(we, bp[1] + wp.cw_mul(a + a, bp[0]))
+    four_a = a * wp.float64(4.0)
+    wg = wp.cw_mul(we, curvature4(bp[0], bp[1], rho2) - wp.cw_mul(four_a, bp[1] + wp.cw_mul(a, bp[0])))
+    gx = wp.cw_mul(wg, d[0])
+    gy = wp.cw_mul(wg, d[1])
+    return (wp.cw_mul(wf, d[0]), wp.cw_mul(wf, d[1]), wf + wp.cw_mul(gx, d[0]), wp.cw_mul(gx, d[1]),
+            wf + wp.cw_mul(gy, d[1]))
+
+
+def far_jacobian(stencil: int):
+    """A @wp.func: the far nodes' push on droplets 0 and 1 of a pair at r0, r1 and its Jacobians
+    with respect to their positions, at absolute step ``step``: (push0, push1, jac0, jac1). One
+    pass over the nodes: each source's node positions are interpolated once and serve both."""
+    positions = source_positions(stencil)
+
+    @wp.func
+    def pair(b: int, r0: wp.vec2d, r1: wp.vec2d, hist: wp.array3d(dtype=wp.vec2d), step: int, q: HistoryQuadrature):
+        cap = hist.shape[2]
+        blocks = block_range(q, step, FAR)
+        now = step % cap
+        zero4 = wp.vec4d(wp.float64(0.0))
+        # sums [receiver][source]: x, y and the Jacobian's xx, xy, yy, lane by lane
+        x00 = zero4
+        y00 = zero4
+        a00 = zero4
+        b00 = zero4
+        c00 = zero4
+        x01 = zero4
+        y01 = zero4
+        a01 = zero4
+        b01 = zero4
+        c01 = zero4
+        x10 = zero4
+        y10 = zero4
+        a10 = zero4
+        b10 = zero4
+        c10 = zero4
+        x11 = zero4
+        y11 = zero4
+        a11 = zero4
+        b11 = zero4
+        c11 = zero4
+        for g in range(blocks[0], blocks[1]):
+            p0 = positions(hist, b, 0, now, g, q)
+            p1 = positions(hist, b, 1, now, g, q)
+            a = q.damp[g]
+            w = q.weight[g]
+            tx00, ty00, txx00, txy00, tyy00 = slope_term(offsets4(r0, p0), a, w, q)
+            x00 += tx00
+            y00 += ty00
+            a00 += txx00
+            b00 += txy00
+            c00 += tyy00
+            tx01, ty01, txx01, txy01, tyy01 = slope_term(offsets4(r0, p1), a, w, q)
+            x01 += tx01
+            y01 += ty01
+            a01 += txx01
+            b01 += txy01
+            c01 += tyy01
+            tx10, ty10, txx10, txy10, tyy10 = slope_term(offsets4(r1, p0), a, w, q)
+            x10 += tx10
+            y10 += ty10
+            a10 += txx10
+            b10 += txy10
+            c10 += tyy10
+            tx11, ty11, txx11, txy11, tyy11 = slope_term(offsets4(r1, p1), a, w, q)
+            x11 += tx11
+            y11 += ty11
+            a11 += txx11
+            b11 += txy11
+            c11 += tyy11
+        k00 = q.coupling[0, 0]
+        k01 = q.coupling[0, 1]
+        k10 = q.coupling[1, 0]
+        k11 = q.coupling[1, 1]
+        push0 = k00 * lane_sum(x00, y00) + k01 * lane_sum(x01, y01)
+        push1 = k10 * lane_sum(x10, y10) + k11 * lane_sum(x11, y11)
+        xy0 = k00 * lanes_total(b00) + k01 * lanes_total(b01)
+        xy1 = k10 * lanes_total(b10) + k11 * lanes_total(b11)
+        jac0 = wp.mat22d(k00 * lanes_total(a00) + k01 * lanes_total(a01), xy0,
+                         xy0, k00 * lanes_total(c00) + k01 * lanes_total(c01))
+        jac1 = wp.mat22d(k10 * lanes_total(a10) + k11 * lanes_total(a11), xy1,
+                         xy1, k10 * lanes_total(c10) + k11 * lanes_total(c11))
+        return push0, push1, jac0, jac1
+
+    return pair
+
+
+def near_pair(stencil: int):
+    """A @wp.func: the near nodes' push on droplets 0 and 1 of a pair at r0, r1 at absolute
+    step ``step``: (push0, push1), each source's node positions interpolated once for both."""
+    positions = source_positions(stencil)
+
+    @wp.func
+    def pair(b: int, r0: wp.vec2d, r1: wp.vec2d, hist: wp.array3d(dtype=wp.vec2d), step: int, q: HistoryQuadrature):
+        cap = hist.shape[2]
+        blocks = block_range(q, step, NEAR)
+        now = step % cap
+        zero4 = wp.vec4d(wp.float64(0.0))
+        x00 = zero4
+        y00 = zero4
+        x01 = zero4
+        y01 = zero4
+        x10 = zero4
+        y10 = zero4
+        x11 = zero4
+        y11 = zero4
+        for g in range(blocks[0], blocks[1]):
+            p0 = positions(hist, b, 0, now, g, q)
+            p1 = positions(hist, b, 1, now, g, q)
+            a = q.damp[g]
+            w = q.weight[g]
+            d = offsets4(r0, p0)
+            rho2 = squares4(d)
+            f = wp.cw_mul(w, push_factor(sqrt4(rho2), rho2, a, q))
+            x00 += wp.cw_mul(f, d[0])
+            y00 += wp.cw_mul(f, d[1])
+            d = offsets4(r0, p1)
+            rho2 = squares4(d)
+            f = wp.cw_mul(w, push_factor(sqrt4(rho2), rho2, a, q))
+            x01 += wp.cw_mul(f, d[0])
+            y01 += wp.cw_mul(f, d[1])
+            d = offsets4(r1, p0)
+            rho2 = squares4(d)
+            f = wp.cw_mul(w, push_factor(sqrt4(rho2), rho2, a, q))
+            x10 += wp.cw_mul(f, d[0])
+            y10 += wp.cw_mul(f, d[1])
+            d = offsets4(r1, p1)
+            rho2 = squares4(d)
+            f = wp.cw_mul(w, push_factor(sqrt4(rho2), rho2, a, q))
+            x11 += wp.cw_mul(f, d[0])
+            y11 += wp.cw_mul(f, d[1])
+        push0 = q.coupling[0, 0] * lane_sum(x00, y00) + q.coupling[0, 1] * lane_sum(x01, y01)
+        push1 = q.coupling[1, 0] * lane_sum(x10, y10) + q.coupling[1, 1] * lane_sum(x11, y11)
+        return push0, push1
+
+    return pair
+
+
+near_pair1 = near_pair(1)
+near_pair4 = near_pair(4)
+
+
+@wp.func
+def history_near_pair(b: int, r0: wp.vec2d, r1: wp.vec2d, hist: wp.array3d(dtype=wp.vec2d), step: int,
+                      q: HistoryQuadrature):
+    """The near nodes' push on the two droplets of a pair (near_pair)."""
+    if q.stencil == 1:
+        return near_pair1(b, r0, r1, hist, step, q)
+    return near_pair4(b, r0, r1, hist, step, q)
+
+
+far_jacobian1 = far_jacobian(1)
+far_jacobian4 = far_jacobian(4)
+
+
+@wp.func
+def history_far_jacobian(b: int, r0: wp.vec2d, r1: wp.vec2d, hist: wp.array3d(dtype=wp.vec2d), step: int,
+                         q: HistoryQuadrature):
+    """The far nodes' push on the two droplets of a pair and its Jacobians (far_jacobian)."""
+    if q.stencil == 1:
+        return far_jacobian1(b, r0, r1, hist, step, q)
+    return far_jacobian4(b, r0, r1, hist, step, q)
+
+
+#: Sum of the wave push (force / beta) on a droplet, its near and far parts, and the wave height at a point.
+history_force = history_sum(push_factor)
+history_near = history_sum(push_factor, part=NEAR)
+history_height = history_sum(height_factor, gradient=False)
+
+
