@@ -45,6 +45,13 @@ def _check_value(where: str, key: Key, value):
         scalar = Key(_NUM, key.default, key.unit, key.allowed.split(", or")[0], key.doc, key.lo, key.hi)
         checked = [_check_value(where, scalar, v) for v in values]
         return checked if isinstance(value, list) else checked[0]
+    if isinstance(key.kind, tuple) and str in key.kind:  # a word of the choices, or a number in range
+        if isinstance(value, str):
+            if value not in key.choices:
+                raise ConfigError(f"{where} = {value!r} is not allowed; allowed: {key.allowed}")
+            return value
+        return _check_value(where, Key(_NUM, key.default, key.unit, key.allowed.split("or ")[-1], key.doc, key.lo,
+                                       key.hi), value)
     if key.kind is list:
         if not isinstance(value, list) or not value:
             raise ConfigError(f"{where} must be a non-empty list; allowed {key.allowed}")

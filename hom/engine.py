@@ -28,6 +28,33 @@ if TYPE_CHECKING:  # imported where used: a sweep steps without it (hom.store.lo
 
 __all__ = ["Ensemble", "Numerics", "run_batch", "simulate", "trajectories_dataset", "quadrature_struct"]
 
+#: [1/k_F] "encounter": noise starts the step after the droplets first come within this
+#: distance (two Faraday wavelengths: their wave packets, a few lambda_F wide, then overlap).
+ENCOUNTER_DISTANCE = 2.0 * 2.0 * math.pi
+#: Noise onset step standing for "not yet" (an encounter still to come).
+_NEVER = 2**31 - 1
+
+
+def noise_onset_step(noise_start, dt: float, step0: int, n_drop: int) -> tuple[int, float]:
+    """(absolute step from which the noise acts, squared encounter distance or 0) of a noise
+    start: "launch", "encounter" or a time [T_F M_e] >= 0 (a multiple of dt is not needed: the
+    noise starts at the first step at or after it)."""
+    if noise_start == "launch":
+        return step0, 0.0
+    if noise_start == "encounter":
+        if n_drop != 2:
+            raise ParameterError(f"noise_start = 'encounter' needs a pair of droplets, got {n_drop}")
+        return _NEVER, ENCOUNTER_DISTANCE**2
+    try:
+        t = float(noise_start)
+    except (TypeError, ValueError):
+        raise ParameterError(f"noise_start = {noise_start!r} is not allowed; allowed: launch, encounter, "
+                             "or a time >= 0") from None
+    if not (math.isfinite(t) and t >= 0):
+        raise ParameterError(f"noise_start = {noise_start!r} is out of range; allowed: launch, encounter, or a time >= 0")
+    return step0 + int(math.ceil(t / dt - 1e-9)), 0.0
+
+
 class Ensemble:
     """A batch of independent trajectories of n droplets on one Warp device (the solver state).
 
@@ -46,6 +73,10 @@ class Ensemble:
             coefficient of the stochastic forcing eta, <eta_a(t) eta_b(t')> = 2 eps delta_ab
             delta(t - t') for each droplet and component (docs/model.md section 5.6; 0: none).
         noise_key: [trajectory] integer key of each trajectory's random numbers (with noise).
+        noise_start: when the noise starts: "launch" (t = 0), "encounter" (the step after the
+            droplets first come within ENCOUNTER_DISTANCE of each other; pairs only) or a time
+            [T_F M_e]. Before it the runs are noise-free; after it each step's draws are those
+            of the same step with noise from the launch.
 
     Step with :meth:`advance`; read with :meth:`state`, :meth:`force` and :meth:`wavefield`.
     """
@@ -63,6 +94,7 @@ class Ensemble:
         phase=None,
         noise=0.0,
         noise_key: np.ndarray | None = None,
+        noise_start="launch",
     ):
         init_warp(device)
         positions = np.ascontiguousarray(positions, dtype=np.float64)
@@ -110,6 +142,8 @@ class Ensemble:
         keys = np.zeros(n_traj, dtype=np.int32) if noise_key is None else np.asarray(noise_key, dtype=np.int32)
         self.noise_key = wp.array(keys, dtype=int, device=dev)
         self.noise_sigma = wp.array(np.sqrt(2.0 * eps * numerics.dt), dtype=wp.float64, device=dev)
+        onset, self.encounter2 = noise_onset_step(noise_start, numerics.dt, cap, n_drop)
+        self.noise_on = wp.array(np.full(n_traj, onset, dtype=np.int32), dtype=int, device=dev)
         self.phase = None if phase is None else np.asarray(phase, dtype=np.float64)
         self._quadrature = quadrature_struct(self.plan, numerics, params, dev, phase=self.phase, n_drop=n_drop)
         speed = params.speed if params.walks else 1.0
@@ -138,7 +172,7 @@ class Ensemble:
                     self.far_sum, self.far_jac, self.far_at, self.far_valid,
                     self.status, self.split_flip, self.split_done, self.step, n_steps,
                     self._kappa, self._beta, self._quadrature, self.share, SHARED_GUARD, self.speed_limit,
-                    self.split_halfwidth, self.noise_key, self.noise_sigma,
+                    self.split_halfwidth, self.noise_key, self.noise_sigma, self.noise_on, self.encounter2,
                 ],
                 device=self.device,
                 record_cmd=True,
@@ -199,6 +233,11 @@ class Ensemble:
                   device=self.device)
         return out.numpy().reshape(xx.shape)
 
+    def noise_onset(self) -> np.ndarray:
+        """The time [T_F M_e] each trajectory's noise started (NaN: not yet)."""
+        on = self.noise_on.numpy().astype(float)
+        return np.where(on <= self.step, (on - self.step0) * self.numerics.dt, np.nan)
+
     def state(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(positions, velocities [trajectory, droplet, 2], status [trajectory]) as numpy."""
         return self.pos.numpy(), self.vel.numpy(), self.status.numpy()
@@ -210,10 +249,10 @@ class Ensemble:
 
 
 def _run_shard(params, positions, velocities, numerics, device, marks, split_flip, split_halfwidth, early_stop,
-               phase, noise, noise_key):
+               phase, noise, noise_key, noise_start):
     ens = Ensemble(params, positions, velocities, numerics=numerics, device=device,
                    split_flip=split_flip, split_halfwidth=split_halfwidth, phase=phase, noise=noise,
-                   noise_key=noise_key)
+                   noise_key=noise_key, noise_start=noise_start)
     n_traj = positions.shape[0]
     n_rec = len(marks)
     pos_rec = np.empty((n_traj, positions.shape[1], n_rec, 2))
@@ -250,7 +289,8 @@ def _run_shard(params, positions, velocities, numerics, device, marks, split_fli
             pos_rec[:, :, k], vel_rec[:, :, k] = pos, vel
     status = np.where(status == status_codes.DECIDED, 0, status)
     decided_at = np.where(decided_step >= 0, decided_step * numerics.dt, np.nan)
-    return pos_rec, vel_rec, status, decided_at
+    onset = np.where(noise > 0, ens.noise_onset(), np.nan)
+    return pos_rec, vel_rec, status, decided_at, onset
 
 
 def run_batch(
@@ -270,14 +310,17 @@ def run_batch(
     phase=None,
     noise=0.0,
     noise_key: np.ndarray | None = None,
+    noise_start="launch",
 ):
     """Integrate a batch; return positions, velocities [trajectory, droplet, record, 2], status
-    (and, with ``return_decided``, decided_at [trajectory] in T_F M_e, NaN if never stopped).
+    (and, with ``return_decided``, decided_at [trajectory] in T_F M_e, NaN if never stopped, and
+    noise_onset [trajectory] in T_F M_e, NaN without noise or before its start).
 
     With ``early_stop`` a pair that can no longer rebind (:class:`hom.early_stop.StopWatch`) stops
     stepping; its records after that continue it as two straight free walkers. Where the bound
     does not cover the parameters (:func:`hom.early_stop.covers`), and for noisy trajectories
-    (the bound does not cover noise), nothing stops. noise, noise_key: as :class:`Ensemble`. On the CPU the batch is split
+    (the bound does not cover noise), nothing stops. noise, noise_key, noise_start: as
+    :class:`Ensemble`. On the CPU the batch is split
     into ``threads`` contiguous shards stepped concurrently (Warp releases the GIL during a CPU
     launch). Shards share nothing, so the result is bit-identical for any thread count.
     """
@@ -300,7 +343,7 @@ def run_batch(
         a, b = bounds[k], bounds[k + 1]
         return _run_shard(params, positions[a:b], np.asarray(velocities)[a:b], numerics, device,
                           marks, flips[a:b], split_halfwidth, early_stop, phase, eps[a:b],
-                          None if keys is None else keys[a:b])
+                          None if keys is None else keys[a:b], noise_start)
 
     if threads == 1:
         parts = [shard(0)]
@@ -311,7 +354,7 @@ def run_batch(
     vel = np.concatenate([p[1] for p in parts])
     status = np.concatenate([p[2] for p in parts])
     if return_decided:
-        return pos, vel, status, np.concatenate([p[3] for p in parts])
+        return pos, vel, status, np.concatenate([p[3] for p in parts]), np.concatenate([p[4] for p in parts])
     return pos, vel, status
 
 

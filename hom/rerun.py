@@ -173,7 +173,7 @@ def classifier_windows(ds: xr.Dataset, cases):
         _, window, _ = record_marks(cfg, point)
         rows = [k for k, c in enumerate(cases) if c[0] == point]
         chunks = [Chunk(p, t, r, r + 1, angle=g) for p, g, t, r in (cases[k] for k in rows)]
-        pos[rows], vel[rows], _, _ = step_chunks(cfg, chunks, window, early_stop=False)
+        pos[rows], vel[rows], _, _, _ = step_chunks(cfg, chunks, window, early_stop=False)
         sample_dt = sample_step(cfg, point)  # as the sweep's classifier had it
     return pos, vel, sample_dt
 

@@ -34,7 +34,8 @@ def step_chunks(cfg: SweepConfig, chunks: list[Chunk], marks: list[int], *, earl
                 threads: int | None = None):
     """Step the runs of chunks of one point in one batch with the sweep's launch, numerics, phase
     and splitter; returns positions, velocities [n, droplet, record, 2] at the absolute steps
-    ``marks``, status [n] and decided_at [n] (T_F M_e, NaN if never stopped)."""
+    ``marks``, status [n], decided_at [n] (T_F M_e, NaN if never stopped) and noise_onset [n]
+    (T_F M_e, NaN without noise or before it started)."""
     run = cfg.section("run")
     launches = [chunk_launch(cfg, c) for c in chunks]
     pos0, vel0, flips = (np.concatenate([launch[k] for launch in launches]) for k in range(3))
@@ -44,7 +45,7 @@ def step_chunks(cfg: SweepConfig, chunks: list[Chunk], marks: list[int], *, earl
                      numerics=run_numerics(cfg, chunks[0].point),
                      marks=marks, device=run["device"], threads=threads, split_flip=flips, early_stop=early_stop,
                      return_decided=True, phase=phase_signs(cfg), split_halfwidth=splitter_halfwidth(cfg),
-                     noise=noise, noise_key=keys)
+                     noise=noise, noise_key=keys, noise_start=run["noise_start"])
 
 
 def run_chunks(config_json: str, chunks: list[Chunk], threads: int | None = None) -> list[dict]:
@@ -57,7 +58,7 @@ def run_chunks(config_json: str, chunks: list[Chunk], threads: int | None = None
         raise ValueError("run_chunks: the chunks of one launch must share their point")
     run = cfg.section("run")
     marks, window, traj = record_marks(cfg, chunks[0].point)
-    pos, vel, status, decided_at = step_chunks(cfg, chunks, marks, early_stop=run["early_stop"], threads=threads)
+    pos, vel, status, decided_at, onset = step_chunks(cfg, chunks, marks, early_stop=run["early_stop"], threads=threads)
     unequal = isinstance(point_params(cfg, chunks[0].point), DropletParams)
     index = {m: k for k, m in enumerate(marks)}
     w = [index[m] for m in window]
@@ -69,7 +70,7 @@ def run_chunks(config_json: str, chunks: list[Chunk], threads: int | None = None
         start += c.size
         result = classify(pos[sl][:, :, w], vel[sl][:, :, w], sample_dt=sample_dt, status=status[sl],
                           unequal=unequal, noisy=chunk_noise(cfg, c) > 0)
-        result.update(status=status[sl].astype(np.int8), decided_at=decided_at[sl],
+        result.update(status=status[sl].astype(np.int8), decided_at=decided_at[sl], noise_onset=onset[sl],
                       final_position=pos[sl][:, :, -1], final_velocity=vel[sl][:, :, -1])
         if traj:
             result.update(trajectory_position=pos[sl][:, :, t], trajectory_velocity=vel[sl][:, :, t])

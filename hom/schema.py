@@ -78,6 +78,10 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "noise": Key((int, float, list), 0.0, "(1/k_F)^2/(T_F M_e)", "[0, 100], or a list of such",
                      "noise strength eps of the stochastic forcing (docs/model.md section 5.6); a list adds a "
                      "dataset dimension noise", 0.0, 100.0),
+        "noise_start": Key((str, int, float), "launch", "T_F M_e", "launch, encounter, or [0, 100000]",
+                           "when the noise starts: at the launch, at the encounter (the step after the droplets first "
+                           "come within 2 lambda_F of each other), or at a time", 0.0, 1e5,
+                           choices=("launch", "encounter")),
         "early_stop": Key(bool, True, "", "true, false", "stop pairs that can no longer rebind "
                           "(docs/model.md section 5.3; outcomes unchanged)"),
     },
@@ -144,6 +148,8 @@ def schema_markdown() -> str:
     lines = ["| key | type | unit | allowed | default | meaning |", "|---|---|---|---|---|---|"]
 
     def kind(k: Key) -> str:
+        if isinstance(k.kind, tuple) and str in k.kind:
+            return "string or number"
         if isinstance(k.kind, tuple) and list in k.kind:
             return "number or list"
         return {int: "integer", bool: "boolean", str: "string", list: "list"}.get(k.kind, "number")

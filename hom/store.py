@@ -210,6 +210,9 @@ def assemble(cfg: SweepConfig, parts: PartStore, chunks: list[Chunk], *, command
     if traj:
         final.update({k: np.full(shape + (2, len(traj), 2), np.nan)
                       for k in ("trajectory_position", "trajectory_velocity")})
+    noisy = bool(cfg.noises) or bool(cfg.noise_values()[0])
+    if noisy:
+        per_run["noise_onset"] = np.full(shape, np.nan)
     for c in chunks:
         r = parts.load(c)
         sl = (c.point, *(getattr(c, name) for name, _ in axes), c.tau, slice(c.start, c.stop))
@@ -265,7 +268,8 @@ def provenance(cfg: SweepConfig, *, command: str = "", commit: str | None = None
         "phase": cfg.section("launch")["phase"],
         "angle_deg": (" ".join(f"{a:g}" for a in angles) if angles else f"{cfg.section('launch')['angle_deg']:g}"),
         "config_json": cfg.to_json(),
-    } | ({"noise": " ".join(f"{e:g}" for e in cfg.noise_values())} if cfg.noises or cfg.noise_values()[0] else {})
+    } | ({"noise": " ".join(f"{e:g}" for e in cfg.noise_values()), "noise_start": str(cfg.section("run")["noise_start"])}
+         if cfg.noises or cfg.noise_values()[0] else {})
 
 
 def load_writer() -> None:

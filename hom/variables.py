@@ -44,6 +44,7 @@ VARIABLES: dict[str, Var] = {
     "status": Var("integration status", flags=STATUS_FLAGS),
     "decided_at": Var("time at which the pair was stopped as unable to rebind (NaN: stepped to t_end); after it "
                       "the pair continues as two straight free walkers", TIME),
+    "noise_onset": Var("time at which the noise started (run.noise_start; NaN: it never did)", TIME),
     "mean_separation": Var("mean droplet separation over the classifier window", LENGTH),
     "min_separation": Var("least droplet separation over the classifier window", LENGTH),
     "max_separation": Var("largest droplet separation over the classifier window", LENGTH),

@@ -165,7 +165,9 @@ def slope_term(d: mat24d, a: wp.vec4d, w: wp.vec4d, q: HistoryQuadrature):
 def far_jacobian(stencil: int):
     """A @wp.func: the far nodes' push on droplets 0 and 1 of a pair at r0, r1 and its Jacobians
     with respect to their positions, at absolute step ``step``: (push0, push1, jac0, jac1). One
-    pass over the nodes: each source's node positions are interpolated once and serve both."""
+    pass over the nodes: each source's node positions are interpolated once and serve both
+    receivers; each receiver keeps five lane sums (x, y and the Jacobian's xx, xy, yy), its
+    sources' terms entering with their coupling, so the sums stay in registers."""
     positions = source_positions(stencil)
 
     @wp.func
@@ -174,120 +176,87 @@ def far_jacobian(stencil: int):
         blocks = block_range(q, step, FAR)
         now = step % cap
         zero4 = wp.vec4d(wp.float64(0.0))
-        # sums [receiver][source]: x, y and the Jacobian's xx, xy, yy, lane by lane
-        x00 = zero4
-        y00 = zero4
-        a00 = zero4
-        b00 = zero4
-        c00 = zero4
-        x01 = zero4
-        y01 = zero4
-        a01 = zero4
-        b01 = zero4
-        c01 = zero4
-        x10 = zero4
-        y10 = zero4
-        a10 = zero4
-        b10 = zero4
-        c10 = zero4
-        x11 = zero4
-        y11 = zero4
-        a11 = zero4
-        b11 = zero4
-        c11 = zero4
+        k00 = q.coupling[0, 0]
+        k01 = q.coupling[0, 1]
+        k10 = q.coupling[1, 0]
+        k11 = q.coupling[1, 1]
+        x0 = zero4
+        y0 = zero4
+        a0 = zero4
+        b0 = zero4
+        c0 = zero4
+        x1 = zero4
+        y1 = zero4
+        a1 = zero4
+        b1 = zero4
+        c1 = zero4
         for g in range(blocks[0], blocks[1]):
             p0 = positions(hist, b, 0, now, g, q)
             p1 = positions(hist, b, 1, now, g, q)
             a = q.damp[g]
             w = q.weight[g]
-            tx00, ty00, txx00, txy00, tyy00 = slope_term(offsets4(r0, p0), a, w, q)
-            x00 += tx00
-            y00 += ty00
-            a00 += txx00
-            b00 += txy00
-            c00 += tyy00
-            tx01, ty01, txx01, txy01, tyy01 = slope_term(offsets4(r0, p1), a, w, q)
-            x01 += tx01
-            y01 += ty01
-            a01 += txx01
-            b01 += txy01
-            c01 += tyy01
-            tx10, ty10, txx10, txy10, tyy10 = slope_term(offsets4(r1, p0), a, w, q)
-            x10 += tx10
-            y10 += ty10
-            a10 += txx10
-            b10 += txy10
-            c10 += tyy10
-            tx11, ty11, txx11, txy11, tyy11 = slope_term(offsets4(r1, p1), a, w, q)
-            x11 += tx11
-            y11 += ty11
-            a11 += txx11
-            b11 += txy11
-            c11 += tyy11
-        k00 = q.coupling[0, 0]
-        k01 = q.coupling[0, 1]
-        k10 = q.coupling[1, 0]
-        k11 = q.coupling[1, 1]
-        push0 = k00 * lane_sum(x00, y00) + k01 * lane_sum(x01, y01)
-        push1 = k10 * lane_sum(x10, y10) + k11 * lane_sum(x11, y11)
-        xy0 = k00 * lanes_total(b00) + k01 * lanes_total(b01)
-        xy1 = k10 * lanes_total(b10) + k11 * lanes_total(b11)
-        jac0 = wp.mat22d(k00 * lanes_total(a00) + k01 * lanes_total(a01), xy0,
-                         xy0, k00 * lanes_total(c00) + k01 * lanes_total(c01))
-        jac1 = wp.mat22d(k10 * lanes_total(a10) + k11 * lanes_total(a11), xy1,
-                         xy1, k10 * lanes_total(c10) + k11 * lanes_total(c11))
-        return push0, push1, jac0, jac1
+            u, v, uu, uv, vv = slope_term(offsets4(r0, p0), a, w * k00, q)
+            x0 += u
+            y0 += v
+            a0 += uu
+            b0 += uv
+            c0 += vv
+            u1, v1, uu1, uv1, vv1 = slope_term(offsets4(r0, p1), a, w * k01, q)
+            x0 += u1
+            y0 += v1
+            a0 += uu1
+            b0 += uv1
+            c0 += vv1
+            u2, v2, uu2, uv2, vv2 = slope_term(offsets4(r1, p0), a, w * k10, q)
+            x1 += u2
+            y1 += v2
+            a1 += uu2
+            b1 += uv2
+            c1 += vv2
+            u3, v3, uu3, uv3, vv3 = slope_term(offsets4(r1, p1), a, w * k11, q)
+            x1 += u3
+            y1 += v3
+            a1 += uu3
+            b1 += uv3
+            c1 += vv3
+        xy0 = lanes_total(b0)
+        xy1 = lanes_total(b1)
+        jac0 = wp.mat22d(lanes_total(a0), xy0, xy0, lanes_total(c0))
+        jac1 = wp.mat22d(lanes_total(a1), xy1, xy1, lanes_total(c1))
+        return lane_sum(x0, y0), lane_sum(x1, y1), jac0, jac1
 
     return pair
 
 
 def near_pair(stencil: int):
     """A @wp.func: the near nodes' push on droplets 0 and 1 of a pair at r0, r1 at absolute
-    step ``step``: (push0, push1), each source's node positions interpolated once for both."""
+    step ``step``: (push0, push1), each source's node positions interpolated once for both, its
+    terms entering each receiver's lane sums with their coupling."""
     positions = source_positions(stencil)
+
+    @wp.func
+    def term(r: wp.vec2d, p: mat24d, a: wp.vec4d, w: wp.vec4d, q: HistoryQuadrature) -> mat24d:
+        d = offsets4(r, p)
+        rho2 = squares4(d)
+        f = wp.cw_mul(w, push_factor(sqrt4(rho2), rho2, a, q))
+        return mat24d(f[0] * d[0, 0], f[1] * d[0, 1], f[2] * d[0, 2], f[3] * d[0, 3],
+                      f[0] * d[1, 0], f[1] * d[1, 1], f[2] * d[1, 2], f[3] * d[1, 3])
 
     @wp.func
     def pair(b: int, r0: wp.vec2d, r1: wp.vec2d, hist: wp.array3d(dtype=wp.vec2d), step: int, q: HistoryQuadrature):
         cap = hist.shape[2]
         blocks = block_range(q, step, NEAR)
         now = step % cap
-        zero4 = wp.vec4d(wp.float64(0.0))
-        x00 = zero4
-        y00 = zero4
-        x01 = zero4
-        y01 = zero4
-        x10 = zero4
-        y10 = zero4
-        x11 = zero4
-        y11 = zero4
+        s0 = mat24d()
+        s1 = mat24d()
         for g in range(blocks[0], blocks[1]):
             p0 = positions(hist, b, 0, now, g, q)
             p1 = positions(hist, b, 1, now, g, q)
             a = q.damp[g]
             w = q.weight[g]
-            d = offsets4(r0, p0)
-            rho2 = squares4(d)
-            f = wp.cw_mul(w, push_factor(sqrt4(rho2), rho2, a, q))
-            x00 += wp.cw_mul(f, d[0])
-            y00 += wp.cw_mul(f, d[1])
-            d = offsets4(r0, p1)
-            rho2 = squares4(d)
-            f = wp.cw_mul(w, push_factor(sqrt4(rho2), rho2, a, q))
-            x01 += wp.cw_mul(f, d[0])
-            y01 += wp.cw_mul(f, d[1])
-            d = offsets4(r1, p0)
-            rho2 = squares4(d)
-            f = wp.cw_mul(w, push_factor(sqrt4(rho2), rho2, a, q))
-            x10 += wp.cw_mul(f, d[0])
-            y10 += wp.cw_mul(f, d[1])
-            d = offsets4(r1, p1)
-            rho2 = squares4(d)
-            f = wp.cw_mul(w, push_factor(sqrt4(rho2), rho2, a, q))
-            x11 += wp.cw_mul(f, d[0])
-            y11 += wp.cw_mul(f, d[1])
-        push0 = q.coupling[0, 0] * lane_sum(x00, y00) + q.coupling[0, 1] * lane_sum(x01, y01)
-        push1 = q.coupling[1, 0] * lane_sum(x10, y10) + q.coupling[1, 1] * lane_sum(x11, y11)
-        return push0, push1
+            s0 += term(r0, p0, a, w * q.coupling[0, 0], q) + term(r0, p1, a, w * q.coupling[0, 1], q)
+            s1 += term(r1, p0, a, w * q.coupling[1, 0], q) + term(r1, p1, a, w * q.coupling[1, 1], q)
+        return lane_sum(s0[0], s0[1]), lane_sum(s1[0], s1[1])
 
     return pair
 

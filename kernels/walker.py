@@ -134,6 +134,8 @@ def advance_heun(
     split_halfwidth: wp.float64,
     noise_key: wp.array(dtype=int),
     noise_sigma: wp.array(dtype=wp.float64),
+    noise_on: wp.array(dtype=int),
+    encounter2: wp.float64,
 ):
     """Advance trajectory b by n_steps modified-Euler (Heun) steps from absolute step step0.
 
@@ -147,7 +149,9 @@ def advance_heun(
     beam splitter acts once per droplet on entering |x| < it. With noise_sigma[b] =
     sqrt(2 eps dt) > 0 each step adds the same velocity kick noise_sigma N(0, 1) / kappa_i per
     component to the predictor and the corrector (the stochastic Heun scheme for additive
-    noise), drawn by :func:`noise_kick` from (noise_key[b], step, droplet).
+    noise), drawn by :func:`noise_kick` from (noise_key[b], step, droplet), at the steps n >=
+    noise_on[b] (absolute; the noise's onset). With encounter2 > 0 the onset is the step after
+    the droplets first come within sqrt(encounter2) of each other (noise_on[b] is set then).
     """
     b = wp.tid()
     if status[b] != STATUS_OK:
@@ -181,7 +185,7 @@ def advance_heun(
             force0[b, i] = acc
             pos_pred[b, i] = pos[b, i] + dt * vel[b, i]
             v_pred = vel[b, i] + dt * acc
-            if noise_sigma[b] > wp.float64(0.0):
+            if noise_sigma[b] > wp.float64(0.0) and n >= noise_on[b]:
                 v_pred = v_pred + noise_kick(noise_key[b], n - cap, i, n_drop) * (noise_sigma[b] / kappa[i])
             vel_pred[b, i] = v_pred
         for i in range(n_drop):
@@ -208,7 +212,7 @@ def advance_heun(
                 acc_sum = force0[b, i] + (beta[i] * history_force(b, i, r, hist, n + 1, q) - vel_pred[b, i]) * (
                     wp.float64(1.0) / kappa[i])
             v_new = vel[b, i] + half_dt * acc_sum
-            if noise_sigma[b] > wp.float64(0.0):
+            if noise_sigma[b] > wp.float64(0.0) and n >= noise_on[b]:
                 v_new = v_new + noise_kick(noise_key[b], n - cap, i, n_drop) * (noise_sigma[b] / kappa[i])
             pos[b, i] = pos[b, i] + half_dt * (vel[b, i] + vel_pred[b, i])
             vel[b, i] = v_new
@@ -216,6 +220,10 @@ def advance_heun(
             if speed > speed_limit or wp.isnan(speed):
                 bad = 1
         far_valid[b] = share
+        if encounter2 > wp.float64(0.0) and noise_on[b] > n + 1:
+            gap = pos[b, 1] - pos[b, 0]
+            if wp.dot(gap, gap) < encounter2:
+                noise_on[b] = n + 1  # the encounter: noise from the next step on
         if bad != 0:
             status[b] = STATUS_DIVERGED
             return

@@ -62,3 +62,41 @@ def test_noisy_pair_matches_the_numpy_reference_fed_the_same_numbers():
     assert np.max(np.abs(r_hom - r)) <= 1e-8 and np.max(np.abs(v_hom - v)) <= 1e-8
     quiet = simulate(p, pos, vel, t_end=10.0, dt=dt, history=window, tiers="brute", bessel="exact")
     assert np.max(np.abs(quiet.x.isel(time=-1).values - r_hom[..., 0])) > 1e-3  # the noise mattered
+
+
+def _pair(noise_start, steps, *, eps=0.02, split=None):
+    """A noisy pair launched 8 apart, stepped ``steps`` at dt 1/32 (one launch, or ``split``
+    launches), with its noise from ``noise_start``: (positions, onset time)."""
+    p = ModelParams(kappa=0.9, beta=3.4, alpha_hat=0.0017, memory=6.07)
+    pos, vel = nominal_launch(1.0, p.speed, r1=16.0)
+    ens = Ensemble(p, pos[None], vel[None], numerics=Numerics(dt=1 / 32, history=10.0), noise=eps,
+                   noise_key=np.array([777]), noise_start=noise_start)
+    for part in (split or [steps]):
+        ens.advance(part)
+    return ens.state()[0].copy(), ens.noise_onset()[0]
+
+
+def test_noise_from_a_time_is_noise_free_until_then_and_the_launchs_draws_after():
+    """Noise from t = 2: identical to the noise-free pair until t = 2; with eps = 0 it would stay so;
+    the draws after it are those the launch's noise has at the same steps (same key, same step
+    counter), so a start at t = 0 is the launch."""
+    quiet, _ = _pair("launch", 64, eps=0.0)
+    early, onset = _pair(2.0, 64)
+    assert onset == 2.0 and np.array_equal(early, quiet)  # it starts with the step after t = 2
+    assert np.isnan(_pair(2.0, 60)[1])
+    late, onset = _pair(2.0, 200)
+    assert onset == pytest.approx(2.0) and not np.array_equal(late, _pair("launch", 200, eps=0.0)[0])
+    np.testing.assert_array_equal(_pair(0.0, 120)[0], _pair("launch", 120)[0])
+
+
+def test_noise_from_the_encounter_starts_within_the_encounter_distance_in_any_chunking():
+    from hom.engine import ENCOUNTER_DISTANCE
+
+    whole, onset = _pair("encounter", 400)
+    parts, onset_parts = _pair("encounter", 400, split=[37, 100, 263])
+    np.testing.assert_array_equal(whole, parts)
+    assert onset == onset_parts and 0 < onset < 400 / 32
+    before, _ = _pair("encounter", int(round(onset * 32)))
+    quiet, _ = _pair("launch", int(round(onset * 32)), eps=0.0)
+    np.testing.assert_array_equal(before, quiet)  # noise-free up to the onset
+    assert np.linalg.norm(before[0, 0] - before[0, 1]) < ENCOUNTER_DISTANCE
