@@ -12,6 +12,10 @@ import tomllib
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 TOLS = {"tol2e-7": 2e-7, "tol1e-6": 1e-6, "tol1e-5": 1e-5, "tol1e-4": 1e-4}
 DTS = {"dt32": 1.0 / 32.0}
+#: The dip map's corner C = 0.17, d = 1.0 mm, beta = 3 at tau = 0.95 (120 realisations), where the
+#: step and the tolerance are varied one at a time: its map settings, dt / 2, tol / 100.
+CORNER = "C=0.17 d=1.00 beta=3.00"
+CORNER_RUNS = {"corner_base": {}, "corner_dt32": {"dt": 1.0 / 32.0}, "corner_tol1e-6": {"tol": 1e-6}}
 
 
 def point_of(letter):
@@ -19,13 +23,26 @@ def point_of(letter):
     return next(p for p in paper["points"] if p["name"] == letter)
 
 
+def point_lines(p) -> list[str]:
+    """A preset point's table (its bath keys as given there)."""
+    return ["[[points]]"] + [f"{k} = {v!r}" if not isinstance(v, str) else f'{k} = "{v}"' for k, v in p.items()
+                             if k != "dt"]
+
+
 def config(letter, name, run_extra):
-    p = point_of(letter)
-    lines = [f'title = "convergence {letter} {name}"', "seed = 5", "[[points]]", f'name = "{letter}"',
-             f"d_hat = {p['d_hat']}", f"gamma_ratio = {p['gamma_ratio']}", f"drag = {p['drag']}", f"a_A = {p['a_A']!r}",
-             'alpha_model = "growth_rate"', "[tau]", "start = 0.0", "stop = 2.864788975654116", "count = 19",
+    lines = [f'title = "convergence {letter} {name}"', "seed = 5", *point_lines(point_of(letter)),
+             "[tau]", "start = 0.0", "stop = 2.864788975654116", "count = 19",
              "[run]", "realisations = 40", "t_end = 250.0", *[f"{k} = {v!r}" for k, v in run_extra.items()],
              "[output]", "chunk_size = 20", ""]
+    return "\n".join(lines)
+
+
+def corner_config(name, run_extra):
+    dip_map = tomllib.loads((ROOT / "data" / "presets" / "dip_map.toml").read_text())
+    p = next(p for p in dip_map["points"] if p["name"] == CORNER)
+    lines = [f'title = "convergence {CORNER} tau 0.95 {name}"', "seed = 5", *point_lines(p),
+             "[tau]", "values = [0.954930]", "[run]", "realisations = 120", "t_end = 250.0",
+             *[f"{k} = {v!r}" for k, v in run_extra.items()], "[output]", "chunk_size = 30", ""]
     return "\n".join(lines)
 
 
@@ -38,6 +55,8 @@ def main():
             (out / f"{letter}_{name}.toml").write_text(config(letter, name, {"tol": tol}))
         for name, dt in DTS.items():
             (out / f"{letter}_{name}.toml").write_text(config(letter, name, {"dt": dt}))
+    for name, extra in CORNER_RUNS.items():
+        (out / f"{name}.toml").write_text(corner_config(name, extra))
     print(f"wrote {len(list(out.glob('*.toml')))} configs in {out}")
 
 

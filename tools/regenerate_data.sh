@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# Regenerate every shipped dataset with this checkout's engine, in order, each resumable (rerun
+# the script after an interruption: finished sweeps are skipped, a sweep in progress resumes).
+# The calibration comes first and the presets are rewritten from it; if that changes any preset,
+# the script stops (the constants moved: the rest must wait for a decision). Times and peak
+# memory go to data/regenerate.log.
+#
+#     bash tools/regenerate_data.sh [NAME ...]     (names: only those sweeps, e.g. paper point_b)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+PY=${PY:-.venv/bin/python}
+LOG=data/regenerate.log
+only=("$@")
+
+sweep() {  # sweep NAME CONFIG_ARGS... : data/NAME.nc
+  local name=$1; shift
+  if [ ${#only[@]} -gt 0 ] && [[ ! " ${only[*]} " =~ " $name " ]]; then return; fi
+  local out=data/$name.nc
+  if [ -f "$out" ] && [ ! -d "$out.parts" ] && [ -f "$out.done" ]; then echo "skip $name (done)"; return; fi
+  local resume=()
+  [ -d "$out.parts" ] && resume=(--resume)
+  /usr/bin/time -f "$name: wall %e s, user %U s, max RSS %M kB" -a -o "$LOG" \
+    "$PY" -m hom.sweep "$@" --out "$out" --quiet "${resume[@]}"
+  touch "$out.done"
+}
+
+echo "# $(date -u +%FT%TZ) regenerating at $(git rev-parse --short HEAD)" >> "$LOG"
+sweep calibration --preset calibration
+sweep calibration_final --preset calibration_final
+"$PY" tools/make_presets.py data/calibration.nc data/calibration_final.nc >> "$LOG"
+if ! git diff --quiet -- data/presets; then
+  echo "the calibration moved the presets' constants: see git diff data/presets; stopping" | tee -a "$LOG"
+  exit 3
+fi
+for name in paper splitter out_of_phase angles parallel parameter_space distinguishability \
+            distinguishability_wide noise_fine noise noise_bound; do
+  sweep "$name" --preset "$name"
+done
+for cfg in data/convergence/*.toml; do
+  sweep "convergence/$(basename "$cfg" .toml)" "$cfg"
+done
+if [ ${#only[@]} -eq 0 ] || [[ " ${only[*]} " =~ " point_b " ]]; then
+  [ -f data/point_b/.done ] || { /usr/bin/time -f "point_b: wall %e s" -a -o "$LOG" "$PY" tools/point_b_experiments.py && touch data/point_b/.done; }
+fi
+sweep dip_map --preset dip_map
+echo "# $(date -u +%FT%TZ) done" >> "$LOG"
