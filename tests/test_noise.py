@@ -100,3 +100,25 @@ def test_noise_from_the_encounter_starts_within_the_encounter_distance_in_any_ch
     quiet, _ = _pair("launch", int(round(onset * 32)), eps=0.0)
     np.testing.assert_array_equal(before, quiet)  # noise-free up to the onset
     assert np.linalg.norm(before[0, 0] - before[0, 1]) < ENCOUNTER_DISTANCE
+
+
+def test_effective_path_difference_of_two_lines_is_the_arrival_gap():
+    """Two walkers at speed 1 on perpendicular lines: one 5 from the crossing, the other 3 and
+    offset sideways by 0.5 (which moves the crossing 0.5 along the first line): V (t1 - t2) = 5.5 - 3."""
+    from hom.jitter import effective_path_difference
+
+    p = np.array([[[0.0, -5.0], [-3.0, 0.5]]])
+    v = np.array([[[0.0, 1.0], [1.0, 0.0]]])
+    assert effective_path_difference(p, v, 1.0)[0] == pytest.approx(5.5 - 3.0)
+
+
+def test_lone_walkers_without_noise_have_no_jitter_and_with_it_sqrt_eps():
+    from hom.jitter import effective_path_difference, lone_walkers
+
+    p = ModelParams(kappa=0.9, beta=3.4, alpha_hat=0.0017, memory=6.07)
+    spreads = []
+    for eps in (0.0, 1e-6, 1e-4):
+        pos, vel, _ = lone_walkers(p, eps=eps, r1=40.0, pairs=120)
+        spreads.append(effective_path_difference(pos, vel, p.speed).std())
+    assert spreads[0] == 0.0
+    assert spreads[2] / spreads[1] == pytest.approx(10.0, rel=0.2)  # linear response: sigma ~ sqrt(eps)

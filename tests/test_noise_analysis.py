@@ -11,7 +11,7 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 import xarray as xr  # noqa: E402
 
-from hom import noise  # noqa: E402
+from hom import noise, noiseplots  # noqa: E402
 from hom.classify import Outcome, flag_attrs  # noqa: E402
 
 
@@ -37,14 +37,44 @@ def _noisy_sweep():
 
 
 def test_followed_visibility_counts_the_runs_left_in_the_dip():
-    f = noise.followed_dips(_noisy_sweep(), resamples=200)
+    f = noise.followed_dips(_noisy_sweep(), resamples=400)
     assert f.sizes["dip"] == 1 and str(f.classes.values[0]) == "orbit_small"
     np.testing.assert_allclose(f.visibility.values[0], [1.0, 1 / 3, 0.0])
-    # the bootstrap error of 10 of 30 is the binomial one
-    assert f.visibility_error.values[0, 1] == pytest.approx(math.sqrt((1 / 3) * (2 / 3) / 30), rel=0.2)
+    # the 68 % interval of 10 of 30 spans about one binomial sigma each side
+    sigma = math.sqrt((1 / 3) * (2 / 3) / 30)
+    assert f.visibility_low.values[0, 1] == pytest.approx(1 / 3 - sigma, abs=0.04)
+    assert f.visibility_high.values[0, 1] == pytest.approx(1 / 3 + sigma, abs=0.04)
     assert np.isnan(f.halving_noise.values[0])  # below half (1/3 < 1/2) already at the smallest strength
-    fig = noise.noise_figure(f)
-    assert fig.axes[0].lines and fig.axes[0].get_title() == "point P"
+    assert noise.halving_text(float(f.halving_noise[0])) == noise.NOT_HALVED
+    assert any("not halved in range" in line for line in noise.noise_table(f))
+    fig = noiseplots.noise_figure(f, predicted=f.visibility.values)
+    assert fig.axes[0].lines and fig.axes[0].get_title().startswith("point P")
+
+
+def test_jittered_curve_is_the_hand_convolution():
+    """A step P = 0 below tau = 1, 1 above, smeared by jitter samples -0.2 and +0.2: at tau = 1.1
+    one sample lands in the dip (P(0.9) = 0) and one out (P(1.3) = 1), so 0.5; at 0.1 both fold
+    to 0.1 and 0.3 (P(tau) = P(-tau)): 0."""
+    tau = np.linspace(0.0, 2.0, 2001)
+    p = (tau >= 1.0).astype(float)
+    out = noise.jittered(tau, p, np.array([0.1, 1.1, 1.5]), np.array([-0.2, 0.2]))
+    np.testing.assert_allclose(out, [0.0, 0.5, 1.0])
+
+
+def test_bound_survival_counts_families_and_their_ratio():
+    codes = np.full((1, 2, 1, 20), Outcome.UNCORRELATED.value, dtype=np.int8)
+    codes[0, 0, 0, :10] = Outcome.ORBIT_LARGE.value  # eps = 0: 10 of 20 orbit
+    codes[0, 1, 0, :4] = Outcome.ORBIT_LARGE.value  # eps > 0: 4 orbit, 2 promenade (two modes, one family)
+    codes[0, 1, 0, 4] = Outcome.PROMENADE_SYMMETRIC.value
+    codes[0, 1, 0, 5] = Outcome.PROMENADE_ASYMMETRIC.value
+    ds = xr.Dataset({"outcome": (("point", "noise", "tau", "realisation"), codes, flag_attrs())},
+                    coords={"tau": [0.95], "noise": [0.0, 0.01], "point_name": ("point", ["C"])})
+    s = noise.bound_survival(ds)
+    assert float(s.share.sel(point="C", noise=0.01, tau=0.95, family="orbiting")) == pytest.approx(0.2)
+    assert float(s.share.sel(point="C", noise=0.01, tau=0.95, family="promenading")) == pytest.approx(0.1)
+    assert float(s.survival.sel(point="C", noise=0.01, tau=0.95, family="bound")) == pytest.approx(0.6)
+    assert float(s.share_error.sel(point="C", noise=0.0, tau=0.95, family="bound")) > 0
+    assert noiseplots.survival_figure(s).axes
 
 
 def test_a_noise_axis_sweep_has_the_dimension_and_its_units(tmp_path):
