@@ -18,7 +18,7 @@ import numpy as np
 
 from hom import classify
 from hom.cf import LAMBDA_F
-from hom.errors import ConfigError, HomError
+from hom.errors import ConfigError, HomError, ParameterError
 from hom.params import DropletParams, ModelParams, droplets_from_bath, from_bath
 from hom.schema import _NUM, DIRECT_KEYS, POINT, SCHEMA, Key, schema_markdown  # noqa: F401
 
@@ -72,13 +72,20 @@ def _check_value(where: str, key: Key, value):
     return float(value) if key.kind == _NUM else value
 
 
-def _merge_section(name: str, given: dict) -> dict:
+def _merge_section(name: str, given: dict, errors: list | None = None) -> dict:
+    """A section with its defaults filled in; each bad key's error goes to ``errors`` (the key
+    keeps its default) or, without a list, is raised."""
     schema = SCHEMA[name]
     out = {k: copy.deepcopy(v.default) for k, v in schema.items()}
     for k, v in given.items():
-        if k not in schema:
-            raise ConfigError(f"unknown key {(name + '.' if name else '') + k!r}; allowed: {', '.join(schema)}")
-        out[k] = _check_value((name + "." if name else "") + k, schema[k], v) if v is not None else None
+        try:
+            if k not in schema:
+                raise ConfigError(f"unknown key {(name + '.' if name else '') + k!r}; allowed: {', '.join(schema)}")
+            out[k] = _check_value((name + "." if name else "") + k, schema[k], v) if v is not None else None
+        except ConfigError as exc:
+            if errors is None:
+                raise
+            errors.append(str(exc))
     return out
 
 
@@ -113,9 +120,14 @@ def _resolve_point(k: int, given: dict) -> dict:
         kw = {key: out.get(key, POINT[key].default) for key in ("gamma_ratio", "drag", "a_A", "alpha_model")}
         key = "d_hat" if "d_hat" in out else "diameter_mm"
         sizes = _two_sizes(where, key, out[key])
-        points = [from_bath(**{key: size}, **kw) for size in sizes]
+        try:
+            points = [from_bath(**{key: size}, **kw) for size in sizes]
+        except ParameterError as exc:  # a derived quantity the model cannot take
+            raise ConfigError(f"{where}: {key} = {out[key]!r} with these bath inputs gives {exc}") from None
         bp = points[0]
         params = bp.params
+        for size, point in zip(sizes, points):
+            _require_derived(where, key, size, point)
         resolved = {"name": out["name"], "source": "bath", "d_hat": bp.d_hat, "diameter_mm": bp.diameter_mm,
                     "gamma_ratio": bp.gamma_ratio, "drag": bp.drag, "a_A": bp.a_A,
                     "alpha_model": bp.alpha_model.value}
@@ -130,6 +142,24 @@ def _resolve_point(k: int, given: dict) -> dict:
     if "droplet_kappa" not in resolved:
         resolved.update(_droplet_entries(params.per_droplet(2), [resolved["d_hat"]] * 2, [resolved["diameter_mm"]] * 2))
     return resolved
+
+
+#: Derived quantities of a bath point checked against the range a direct point may have.
+DERIVED = ("d_hat", "kappa", "beta", "alpha_hat", "memory")
+
+
+def _require_derived(where: str, key: str, size, point) -> None:
+    """The model's range holds however a droplet is given: a bath point's d_hat, kappa, beta,
+    alpha_hat and M_e must lie where those keys may (a diameter_mm is checked on its d_hat)."""
+    values = {"d_hat": point.d_hat, **point.params.as_dict()}
+    for name in DERIVED:
+        k = POINT[name]
+        v = float(values[name])
+        lo_ok = v >= k.lo if k.allowed.startswith("[") else v > k.lo
+        hi_ok = v <= k.hi if k.allowed.endswith("]") else v < k.hi
+        if not (math.isfinite(v) and lo_ok and hi_ok):
+            raise ConfigError(f"{where}: {key} = {size!r} gives {name} = {v:.4g}, out of the model's range; allowed "
+                              f"{name} {k.allowed.split(', or')[0]}")
 
 
 def _two_sizes(where: str, key: str, value) -> list:
@@ -253,6 +283,7 @@ def resolve(raw: dict) -> SweepConfig:
         raise ConfigError("config must be a TOML table")
     raw = copy.deepcopy(raw)
     known = set(SCHEMA) | {"points"}
+    errors: list[str] = []  # every mistake of the file, reported together
     top = {}
     for k, v in raw.items():
         if isinstance(v, dict) and k in SCHEMA and k != "":
@@ -260,15 +291,17 @@ def resolve(raw: dict) -> SweepConfig:
         if k == "points":
             continue
         if k not in SCHEMA[""]:
-            raise ConfigError(f"unknown key {k!r}; allowed: {', '.join(sorted(known - {''}) + list(SCHEMA['']))}")
+            errors.append(f"unknown key {k!r}; allowed: {', '.join(sorted(known - {''}) + list(SCHEMA['']))}")
+            continue
         top[k] = v
-    data = {"raw": raw, **_merge_section("", top)}
+    data = {"raw": raw, **_merge_section("", top, errors)}
     for name in SCHEMA:
         if name:
             section = raw.get(name, {})
             if not isinstance(section, dict):
-                raise ConfigError(f"{name} must be a table")
-            data[name] = _merge_section(name, section)
+                errors.append(f"{name} must be a table")
+                section = {}
+            data[name] = _merge_section(name, section, errors)
     points = list(raw.get("points") or [])
     if not isinstance(raw.get("points", []), list):
         raise ConfigError("points must be a list of [[points]] tables")
@@ -282,8 +315,16 @@ def resolve(raw: dict) -> SweepConfig:
                                "alpha_hat": grid["alpha_hat"], "memory": grid["memory"],
                                "d_hat_jitter": grid["d_hat_jitter"]})
     if not points:
-        raise ConfigError("points: at least one [[points]] table (or a [grid]) is required")
-    data["points"] = [_resolve_point(k, p) for k, p in enumerate(points)]
+        errors.append("points: at least one [[points]] table (or a [grid]) is required")
+    resolved = []
+    for k, p in enumerate(points):
+        try:
+            resolved.append(_resolve_point(k, p))
+        except HomError as exc:
+            errors.append(str(exc))
+    if errors:
+        raise ConfigError("\n".join(errors))
+    data["points"] = resolved
     names = [p["name"] for p in data["points"]]
     if len(set(names)) != len(names):
         raise ConfigError(f"points: names must be unique, got {names}")
@@ -338,7 +379,7 @@ def load(path: str | Path) -> SweepConfig:
     try:
         return resolve(raw)
     except HomError as exc:
-        raise ConfigError(f"{path.name}: {exc}") from None
+        raise ConfigError("\n".join(f"{path.name}: {line}" for line in str(exc).splitlines())) from None
 
 
 def preset_names() -> list[str]:

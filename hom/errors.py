@@ -19,3 +19,8 @@ class DatasetError(HomError, ValueError):
 
 class StorageError(HomError, OSError):
     """An output that cannot be written (full disk, vanished folder); finished parts are kept."""
+
+
+def error_lines(prog: str, exc: Exception) -> str:
+    """What a command prints for an error: one line per mistake, each naming the command."""
+    return "".join(f"{prog}: error: {line}\n" for line in (str(exc).splitlines() or [""]))

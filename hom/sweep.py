@@ -11,7 +11,7 @@ import sys
 from pathlib import Path
 
 from hom.config import load, load_preset, preset_names
-from hom.errors import ConfigError, HomError
+from hom.errors import ConfigError, HomError, error_lines
 from hom.plan import Chunk, plan_chunks  # noqa: F401  (public names of the sweep API)
 from hom.runner import CONNECT_TIMEOUT, run_chunk, run_chunks, run_sweep  # noqa: F401
 from hom.store import assemble, open_sweep, write_netcdf  # noqa: F401
@@ -112,6 +112,10 @@ def run(args: argparse.Namespace, *, prog: str = "hom sweep", argv=None) -> int:
             angles += f"{len(cfg.noises)} noise strengths x " if cfg.noises else ""
             print(f"# {len(cfg.points)} point(s) x {angles}{len(cfg.taus)} tau x "
                   f"{cfg.section('run')['realisations']} realisations = {n} trajectories in {len(chunks)} chunks")
+            from hom.estimate import duration, estimate
+
+            low, high, how = estimate(cfg, threads=args.threads)
+            print(f"# estimated wall time: {duration(low)} to {duration(high)} ({how})")
             return 0
         out = args.out or Path(f"{args.preset or Path(args.config).stem}.nc")
         command = f"{prog} " + " ".join(argv if argv is not None else sys.argv[1:])
@@ -119,7 +123,7 @@ def run(args: argparse.Namespace, *, prog: str = "hom sweep", argv=None) -> int:
                   progress=not args.quiet, threads=args.threads, command=command,
                   connect_timeout=args.connect_timeout)
     except HomError as exc:
-        sys.stderr.write(f"{prog}: error: {exc}\n")
+        sys.stderr.write(error_lines(prog, exc))
         return 2
     except KeyboardInterrupt:
         sys.stderr.write(f"{prog}: interrupted; finished chunks are kept, rerun with --resume to finish\n")

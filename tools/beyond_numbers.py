@@ -6,6 +6,8 @@ model units and mm^2/s.
     python tools/beyond_numbers.py dip_map | noise
 """
 
+import argparse
+
 import sys
 from pathlib import Path
 
@@ -78,4 +80,6 @@ def noise_numbers():
 
 
 if __name__ == "__main__":
-    {"dip_map": dip_map_numbers, "noise": noise_numbers}[sys.argv[1]]()
+    ap = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
+    ap.add_argument("table", choices=("dip_map", "noise"), help="which section's numbers")
+    {"dip_map": dip_map_numbers, "noise": noise_numbers}[ap.parse_args().table]()

@@ -5,6 +5,8 @@ For each comparison: the largest |Delta P| over tau and classes, the largest |De
 many of the runs' outcomes differ.
 """
 
+import argparse
+
 import pathlib
 
 import hom.analysis as analysis
@@ -27,4 +29,5 @@ def main():
 
 
 if __name__ == "__main__":
+    argparse.ArgumentParser(description=__doc__.strip().splitlines()[0]).parse_args()
     main()

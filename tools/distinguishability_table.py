@@ -5,6 +5,8 @@ arrival-time offset put it, the dip found nearest (within 1 lambda_F), and which
     python tools/distinguishability_table.py [data/distinguishability.nc]
 """
 
+import argparse
+
 import sys
 from pathlib import Path
 
@@ -15,8 +17,9 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def main(argv=None) -> int:
-    argv = sys.argv[1:] if argv is None else argv
-    ds = open_sweep(argv[0] if argv else ROOT / "data" / "distinguishability.nc")
+    ap = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
+    ap.add_argument("dataset", nargs="?", default=ROOT / "data" / "distinguishability.nc")
+    ds = open_sweep(ap.parse_args(argv).dataset)
     rows = [r for letter in ("C", "F") for r in shift_rules(ds, letter)]
     print("| point | equal-pair dip τ | d2/d1 | additive | arrival offset | dip found | depth | filled by | closer |")
     print("|---|---|---|---|---|---|---|---|---|")

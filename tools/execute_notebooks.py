@@ -1,6 +1,8 @@
 """Run every notebook on the shipped datasets and store the outputs in its .ipynb twin, so a
 reader sees the figures and tables without running anything (python tools/execute_notebooks.py)."""
 
+import argparse
+
 import pathlib
 import sys
 
@@ -25,4 +27,6 @@ def main(names=None):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1:])
+    ap = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
+    ap.add_argument("names", nargs="*", help="notebooks to run (default: all)")
+    main(ap.parse_args().names)

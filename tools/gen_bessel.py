@@ -12,7 +12,10 @@ scipy supplies the reference values for the fit only; tests check the result aga
 points that were not fitted. Absolute error is ~1e-13 on [0, 500] (the requirement is 1e-10).
 """
 
+
 from __future__ import annotations
+
+import argparse
 
 import pathlib
 
@@ -137,6 +140,7 @@ def render() -> str:
 
 
 if __name__ == "__main__":
+    argparse.ArgumentParser(description=__doc__.strip().splitlines()[0]).parse_args()
     out = pathlib.Path(__file__).resolve().parents[1] / "kernels" / "bessel.py"
     out.write_text(render())
     print(f"wrote {out}")

@@ -6,6 +6,8 @@ its error becomes the default) and the time step.
     python tools/make_convergence.py     # then run each: python -m hom.sweep data/convergence/NAME.toml
 """
 
+import argparse
+
 import pathlib
 import tomllib
 
@@ -61,4 +63,5 @@ def main():
 
 
 if __name__ == "__main__":
+    argparse.ArgumentParser(description=__doc__.strip().splitlines()[0]).parse_args()
     main()

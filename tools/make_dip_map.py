@@ -11,6 +11,8 @@ hom.numerics.step_for: the map's paired checks failed at dt = 0.43 and 0.248 kap
     python tools/make_dip_map.py
 """
 
+import argparse
+
 import math
 import pathlib
 
@@ -70,4 +72,5 @@ def main():
 
 
 if __name__ == "__main__":
+    argparse.ArgumentParser(description=__doc__.strip().splitlines()[0]).parse_args()
     main()

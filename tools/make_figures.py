@@ -4,6 +4,8 @@
     python tools/make_figures.py --films    # also the GIFs of data/figures/animations/
 """
 
+import argparse
+
 import pathlib
 import sys
 
@@ -130,6 +132,9 @@ def films():
 
 
 if __name__ == "__main__":
+    ap = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
+    ap.add_argument("--films", action="store_true", help="also the GIFs of data/figures/animations/")
+    films_too = ap.parse_args().films
     figures()
-    if "--films" in sys.argv:
+    if films_too:
         films()

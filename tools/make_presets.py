@@ -8,6 +8,8 @@ for ties: one a_A for all points, C per point, the growth-rate alpha. Run after 
     python tools/make_presets.py data/calibration.nc data/calibration_final.nc
 """
 
+import argparse
+
 import math
 import pathlib
 import sys
@@ -147,4 +149,8 @@ def main(coarse_path, final_path):
 
 
 if __name__ == "__main__":
-    main(*(sys.argv[1:3] if len(sys.argv) > 2 else ("data/calibration.nc", "data/calibration_final.nc")))
+    ap = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
+    ap.add_argument("coarse", nargs="?", default="data/calibration.nc")
+    ap.add_argument("final", nargs="?", default="data/calibration_final.nc")
+    args = ap.parse_args()
+    main(args.coarse, args.final)

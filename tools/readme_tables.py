@@ -3,6 +3,8 @@
     python tools/readme_tables.py calibration | against | held_out | beyond | splitter
 """
 
+import argparse
+
 import json
 import pathlib
 import sys
@@ -112,5 +114,8 @@ def splitter():
 
 
 if __name__ == "__main__":
-    {"calibration": calibration, "against": against, "held_out": held_out, "beyond": beyond,
-     "splitter": splitter}[sys.argv[1]]()
+    tables = {"calibration": calibration, "against": against, "held_out": held_out, "beyond": beyond,
+              "splitter": splitter}
+    ap = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
+    ap.add_argument("table", choices=list(tables))
+    tables[ap.parse_args().table]()
