@@ -174,19 +174,25 @@ def _atomic_write_text(path: Path, text: str) -> None:
     os.replace(tmp, path)
 
 
+#: The files a sweep's numbers depend on: a change anywhere else (a notebook autosaved, the
+#: docs, a tool) leaves the recorded commit clean.
+RESULT_PATHS = ("hom", "kernels", "data/presets", "pyproject.toml")
+
+
 @functools.lru_cache(maxsize=1)
 def git_commit() -> str:
-    """The source tree's commit, with "+dirty" when it has uncommitted changes ("unknown" outside
-    a git checkout). Read once per process, at the first sweep: the code that process runs (a
-    later commit in the same tree does not change the code already loaded)."""
+    """The source tree's commit, with "+dirty" when files the results depend on (RESULT_PATHS)
+    have uncommitted changes ("unknown" outside a git checkout). Read once per process, at the
+    first sweep: the code that process runs (a later commit in the same tree does not change the
+    code already loaded)."""
     root = Path(__file__).resolve().parents[1]
     try:
         out = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True, timeout=5)
         commit = out.stdout.strip()
         if not commit or out.returncode != 0:
             return "unknown"
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=root,
-                               capture_output=True, text=True, timeout=5).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--", *RESULT_PATHS],
+                               cwd=root, capture_output=True, text=True, timeout=5).stdout.strip()
         return commit + ("+dirty" if dirty else "")
     except (OSError, subprocess.SubprocessError):
         return "unknown"

@@ -556,3 +556,28 @@ def test_explain_uses_the_unequal_rules_for_unequal_points(tmp_path):
     ds = open_sweep(sweep.run_sweep(resolve(raw), tmp_path / "uneq.nc", progress=False))
     report = explain_report(ds)
     assert report["runs"] == 4 and len(report["unresolved"]) == int((ds.outcome.values == 7).sum())
+
+
+def test_commit_is_dirty_only_when_files_the_results_depend_on_change(tmp_path):
+    """A notebook autosaved (or the docs edited) leaves the recorded commit clean; a change under
+    hom/ makes it +dirty. In a scratch clone, so this checkout is never touched."""
+    import subprocess
+
+    root = Path(__file__).resolve().parents[1]
+    clone = tmp_path / "clone"
+    subprocess.run(["git", "clone", "-q", "--depth", "1", f"file://{root}", str(clone)], check=True, timeout=120)
+    script = ("import importlib.util, sys; spec = importlib.util.spec_from_file_location('s', sys.argv[1]); "
+              "m = importlib.util.module_from_spec(spec); spec.loader.exec_module(m); print(m.git_commit())")
+
+    def commit():  # the clone's own store.py reads the clone's tree
+        return subprocess.run([sys.executable, "-c", script, str(clone / "hom" / "store.py")], capture_output=True,
+                              text=True, timeout=60, cwd=clone).stdout.strip()
+
+    clean = commit()
+    assert clean and not clean.endswith("+dirty")
+    notebook = next((clone / "notebooks").glob("*.ipynb"))
+    notebook.write_text(notebook.read_text() + "\n")
+    (clone / "docs" / "index.md").write_text("edited\n")
+    assert commit() == clean
+    (clone / "hom" / "cf.py").write_text((clone / "hom" / "cf.py").read_text() + "\n# edited\n")
+    assert commit() == clean + "+dirty"
