@@ -28,10 +28,14 @@ echo "# $(date -u +%FT%TZ) regenerating at $(git rev-parse --short HEAD)" >> "$L
 sweep calibration --preset calibration
 sweep calibration_final --preset calibration_final
 "$PY" tools/make_presets.py data/calibration.nc data/calibration_final.nc >> "$LOG"
-if ! git diff --quiet -- data/presets; then
+if git diff -U0 -- data/presets | grep -E '^[+-][^+-]' | grep -vqE '^[+-]\s*#'; then
   echo "the calibration moved the presets' constants: see git diff data/presets; stopping" | tee -a "$LOG"
   exit 3
 fi
+# only the comments (the scores) moved: log them and keep the committed presets, which the
+# datasets' provenance (git_commit) is clean against
+git diff -U0 -- data/presets | grep -E '^[+-]\s*#' >> "$LOG" || true
+git checkout -- data/presets
 for name in paper splitter out_of_phase angles parallel parameter_space distinguishability \
             distinguishability_wide noise_fine noise noise_bound; do
   sweep "$name" --preset "$name"
