@@ -22,7 +22,13 @@ nb_execution_mode = "off"  # the notebooks' stored outputs are shown as they are
 exclude_patterns = ["_build", "Thumbs.db", ".DS_Store"]
 html_theme = "pydata_sphinx_theme"
 html_title = "hom"
-html_theme_options = {"navigation_with_keys": False, "show_toc_level": 2}
+html_theme_options = {"navigation_with_keys": False, "show_toc_level": 2, "header_links_before_dropdown": 4,
+                      "navbar_align": "left"}
+# every page is a top-level page (the toctrees are on the index), so the left column would be
+# empty everywhere: the article takes its width instead
+html_sidebars = {"**": []}
+html_css_files = ["hom.css"]
+html_js_files = ["hom.js"]
 autodoc_typehints = "none"
 autodoc_member_order = "bysource"
 napoleon_google_docstring = True

@@ -103,7 +103,7 @@ def mirror_symmetric(ds: xr.Dataset) -> np.ndarray:
     """Per point [point], whether P(tau) = P(-tau) holds (docs/model.md section 5.7): the crossing
     launch of two identical droplets, in phase, without the beam splitter, on a tau grid from 0.
     Swapping the droplets and mirroring x maps the launch at tau onto the one at -tau, up to a
-    start farther out by |tau| on the same straight free path."""
+    start farther out by abs(tau) on the same straight free path."""
     config = config_of(ds) if "config_json" in ds.attrs else {}
     swept = (config.get("experiment", "hom") == "hom" and config.get("launch", {}).get("phase", "in") == "in"
              and not config.get("splitter", {}).get("enabled", False) and can_mirror(ds.tau.values))

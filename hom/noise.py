@@ -129,7 +129,7 @@ def uncorrelated_curve(ds: xr.Dataset, point: str) -> tuple[np.ndarray, np.ndarr
 
 def jittered(tau_fine: np.ndarray, p_fine: np.ndarray, at: np.ndarray, delta: np.ndarray) -> np.ndarray:
     """P(tau) smeared by a path-difference jitter: the mean over the jitter's samples ``delta``
-    [lambda_F] of P(|tau + delta|) (P(tau) = P(-tau) for these pairs), linear between the fine
+    [lambda_F] of P(abs(tau + delta)) (P(tau) = P(-tau) for these pairs), linear between the fine
     grid's points and constant beyond its end."""
     shifted = np.abs(np.asarray(at, float)[:, None] + np.asarray(delta, float)[None, :])
     return np.interp(shifted, tau_fine, p_fine).mean(axis=1)
