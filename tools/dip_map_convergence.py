@@ -1,23 +1,23 @@
 """Numerics across the dip map: the map's corners (smallest and largest diameter at the smallest
 and largest beta of each drag), and the point nearest the map's step rule on its coarse side (the
 largest dt / kappa left at dt = 1/16), rerun with the same seeds at half each point's step and
-tol = 1e-6, against data/dip_map.nc. Writes data/dip_map_corners_fine.nc and prints, per point,
+tol = 1e-6, against data/dip_map.nc. Writes data/convergence/dip_map_corners_fine.nc and prints, per point,
 the largest |P_fine - P_map| over tau and class in units of its error (the two Wilson half-widths
 added in quadrature); exits 1 if any exceeds 2.
 
 With --floor the same points are rerun at the map's own step and tolerance with the exact Bessel
 functions instead of the table (a force change of ~1e-9, no change of the numerics' order): what
 that statistic reads when nothing but rounding moves the chaotic encounters
-(data/dip_map_corners_floor.nc). With --other-seed they are rerun at the map's numerics with the
+(data/convergence/dip_map_corners_floor.nc). With --other-seed they are rerun at the map's numerics with the
 next seed: independent launches, what the statistic reads between two samples of the same
-distribution (data/dip_map_corners_seed.nc).
+distribution (data/convergence/dip_map_corners_seed.nc).
 
 With --bias, the decision rule for the step at these points (set before its runs, because the
 rule above fails two independent samples of the same numerics at the chaotic high-beta points:
 the largest of ~100 comparisons of two 30-run samples passes 2 sigma by chance alone): both the
 map's numerics and the fine ones (half the step, tol = 1e-6) are rerun with BIAS_REALISATIONS =
 120 realisations per tau, the map's seeds (realisations 0-29 are the map's own runs), paired run
-by run (data/dip_map_corners_bias_map.nc, data/dip_map_corners_bias_fine.nc). The step's effect
+by run (data/convergence/dip_map_corners_bias_map.nc, data/convergence/dip_map_corners_bias_fine.nc). The step's effect
 on each probability, dP = P_fine - P_map over the 120 pairs, is then measured with a paired
 standard error of at most ~0.84 sigma_30 (from the discordance of the 30-run checks), and a
 point passes when abs(dP) <= 2 sqrt(sigma_30(P_map)^2 + sigma_30(P_fine)^2) at every tau and
@@ -28,9 +28,9 @@ Exits 1 if any point fails. --bias-at NAME ... applies the same rule at other po
 
 With --step-above R, what a finer step rule would change: the map's points at dt = 1/16 whose
 dt / kappa exceeds R, rerun with the map's seeds and tolerance at dt = 1/32 (only the step
-changes), against data/dip_map.nc (data/dip_map_step_above_R.nc).
+changes), against data/dip_map.nc (data/convergence/dip_map_step_above_R.nc).
 
-    python tools/dip_map_convergence.py [--map data/dip_map.nc] [--out data/dip_map_corners_fine.nc] [--floor | --other-seed | --bias | --step-above R]
+    python tools/dip_map_convergence.py [--map data/dip_map.nc] [--out data/convergence/dip_map_corners_fine.nc] [--floor | --other-seed | --bias | --step-above R]
 """
 
 import argparse
@@ -94,7 +94,7 @@ def main(argv=None) -> int:
     mode.add_argument("--bias", action="store_true",
                       help=f"both numerics at {BIAS_REALISATIONS} realisations: the step's effect against the map's 2 sigma")
     mode.add_argument("--bias-at", nargs="+", metavar="NAME",
-                      help="the --bias rule at the map's points NAME (data/dip_map_bias_at_NAME_{map,fine}.nc)")
+                      help="the --bias rule at the map's points NAME (data/convergence/dip_map_bias_at_NAME_{map,fine}.nc)")
     mode.add_argument("--step-above", type=float, default=None, metavar="R",
                       help="rerun the map's points at dt = 1/16 with dt / kappa > R at dt = 1/32")
     args = ap.parse_args(argv)
@@ -103,7 +103,7 @@ def main(argv=None) -> int:
     if args.step_above is not None:
         return step_above(args.map, args.step_above, args.out)
     stem = "floor" if args.floor else "seed" if args.other_seed else "fine"
-    args.out = args.out or ROOT / "data" / f"dip_map_corners_{stem}.nc"
+    args.out = args.out or ROOT / "data" / "convergence" / f"dip_map_corners_{stem}.nc"
     raw, names = checked_points()
     if args.other_seed:
         raw["title"] = "hom: the dip map's corners and its step rule's edge with the next seed"
@@ -156,7 +156,7 @@ def bias_check(map_path: Path, names: list[str] | None = None) -> int:
             refine(raw)
         finer = " at half their step, tol = 1e-6" if numerics == "fine" else ""
         raw["title"] = f"hom: {where}{finer}, {BIAS_REALISATIONS} realisations"
-        out = ROOT / "data" / f"{stem}_{numerics}.nc"
+        out = ROOT / "data" / "convergence" / f"{stem}_{numerics}.nc"
         runs[numerics] = open_sweep(sweep.run_sweep(resolve(copy.deepcopy(raw)), out, resume=True, progress=True))
     return 1 if bias_report(runs["map"], runs["fine"], checked, map_realisations) else 0
 
@@ -168,7 +168,7 @@ def step_above(map_path: Path, ratio: float, out: Path | None) -> int:
     names = [p["name"] for p in preset.points if p["dt"] == DEFAULT_DT and step_per_kappa(p) > ratio]
     raw["points"] = [dict(p, dt=DEFAULT_DT / 2.0) for p in raw["points"] if p["name"] in names]
     raw["title"] = f"hom: the dip map's points above dt = {ratio:g} kappa at dt = 1/16, rerun at 1/32"
-    out = out or ROOT / "data" / f"dip_map_step_above_{ratio:g}.nc"
+    out = out or ROOT / "data" / "convergence" / f"dip_map_step_above_{ratio:g}.nc"
     finer = open_sweep(sweep.run_sweep(resolve(raw), out, resume=True, progress=True))
     report(open_sweep(map_path), finer, names)
     return 0
