@@ -67,6 +67,7 @@ def followed_dips(ds: xr.Dataset, *, resamples: int = BOOTSTRAP_RESAMPLES, seed:
     low, high = (np.nanpercentile(draws, q, axis=-1) if resamples else np.full_like(vis, np.nan) for q in INTERVAL)
     half = np.array([halving(eps, vis[d]) for d in range(len(rows))])
     half_draws = np.array([[halving(eps, draws[d, :, m]) for m in range(resamples)] for d in range(len(rows))])
+    half_draws = half_draws.reshape(len(rows), resamples)
     half_low, half_high = (np.array([_finite_percentile(h, q) for h in half_draws]) for q in INTERVAL)
     unit = {"units": "1"}
     out = xr.Dataset(

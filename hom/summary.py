@@ -71,7 +71,16 @@ def seen_line(seen: dict) -> str:
 def summary_text(ds: xr.Dataset) -> str:
     """Per point: a row per tau [lambda_F] with the percentage of each class that occurs there,
     the classes above 20 % at some tau, then the dips (tau, depth, width, visibility, classes,
-    significance). What a sweep prints at its end."""
+    significance). What a sweep prints at its end. On a noise axis that starts at eps = 0, the
+    noise-free block of each point, then one compact table per point: each noise-free dip's
+    visibility against eps with its interval (hom.noise.noise_table)."""
+    compact = "noise" in ds.dims and ds.sizes["noise"] > 1 and float(ds.noise.values[0]) == 0.0
+    if compact:
+        from hom.noise import followed_dips, noise_table
+
+        quiet = ds.isel(noise=[0])
+        tables = noise_table(followed_dips(ds)) or ["noise: no noise-free dip to follow across eps"]
+        return summary_text(quiet).replace(", noise 0", ", noise 0 (the noise-free block)") + "\n\n" + "\n".join(tables)
     prob = probabilities(ds)
     dips = dip_table(ds)
     seen_at = _classes_seen_per_block(ds)
