@@ -119,3 +119,12 @@ def test_noise_out_of_range_is_one_line():
         cfg.with_overrides(run={"noise": -1.0})
     with pytest.raises(Exception, match="run.noise.*given twice"):
         cfg.with_overrides(run={"noise": [0.0, 0.0]})
+
+
+def test_summary_prints_one_compact_table_per_point_on_a_noise_axis():
+    from hom.summary import summary_text
+
+    text = summary_text(_noisy_sweep())
+    assert text.count("point P") == 2  # the noise-free block, then the table
+    assert "visibility of each noise-free dip against eps" in text
+    assert "1.0e-02" in text and "1.0e-01" in text and "noise 0.01" not in text
