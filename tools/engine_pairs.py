@@ -33,13 +33,14 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     ap.add_argument("commit", help="the commit that made the earlier datasets")
     ap.add_argument("names", nargs="*", default=list(DEFAULT))
+    ap.add_argument("--data", type=Path, default=ROOT / "data", help="where the regenerated datasets are")
     args = ap.parse_args()
     print(f"| dataset | runs | outcomes that differ | largest abs(dP) / sigma | cells beyond the paired 2 sigma |")
     print("|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as tmp:
         for name in args.names:
             path = old_dataset(args.commit, name, Path(tmp))
-            new = ROOT / "data" / f"{name}.nc"
+            new = args.data / f"{name}.nc"
             if path is None or not new.exists():
                 continue
             a, b = open_sweep(path), open_sweep(new)
