@@ -14,55 +14,69 @@
 # ---
 
 # %% [markdown]
-# # Noise: does a HOM-like dip survive a noisy bath?
+# # Noise: what it does to a HOM-like dip
 #
-# Preset `noise`: the paper's points A, C and F with a stochastic forcing η of strength ε on
-# each droplet (docs/model.md §5.6), nine strengths from 0 to 0.03 (1/k_F)²/(T_F M_e), the
-# paper's 19 τ and 30 realisations. Each dip of the noise-free runs is followed at its own τ
-# (`hom.noise`): its visibility against ε, with bootstrap errors, and the ε that halves it, in
-# model units and in mm²/s.
+# Three datasets at the paper's points A, C and F (docs/model.md §5.6 for the forcing):
+# `noise` — noise from the launch at ten strengths ε from 0 to 1e-2 (1/k_F)²/(T_F M_e), 90
+# realisations; `noise_fine` — no noise, on a fine τ grid; `noise_bound` — noise switched on at
+# the encounter, to t = 500. And `noise_jitter`: lone walkers launched as each droplet is, whose
+# effective path difference at the aimed crossing is the jitter that approach noise adds to τ
+# (`hom.jitter`). Each noise-free dip is followed at its own τ (`hom.noise`): its visibility
+# against ε with a 68 % interval over realisations, and the ε that halves it; the jitter
+# convolved with the noise-free curve predicts it with no free parameter.
 
 # %% tags=["parameters"]
 DATASET = "../data/noise.nc"
+FINE = "../data/noise_fine.nc"
+BOUND = "../data/noise_bound.nc"
+JITTER = "../data/noise_jitter.nc"
 FIGURES = None  # a folder to save the figures in
 
 # %%
 from pathlib import Path
 
 import matplotlib.pyplot as plt
+import xarray as xr
 
-from hom import analysis, noise
-from hom.params import Bath
+from hom import analysis, noise, noiseplots
 
 ds = analysis.open_sweep(DATASET)
 followed = noise.followed_dips(ds)
+jitter = xr.open_dataset(JITTER)
+r1 = float(analysis.config_of(ds)["launch"]["r1"])
+predicted = noise.predicted_visibility(followed, analysis.open_sweep(FINE), jitter, ds.tau.values, r1=r1)
 print(f"{ds.sizes['point']} points x {ds.sizes['noise']} noise strengths x {ds.sizes['tau']} tau x "
       f"{ds.sizes['realisation']} realisations")
+print("\n".join(noise.noise_table(followed)))
 
 # %% [markdown]
-# ## Visibility against ε
-# Dashed: the classical bound 0.5. Dotted: where each dip's visibility halves.
+# ## Visibility against ε, measured and predicted
+# Points: the noisy sweeps, 68 % intervals. Lines: the noise-free curve smeared by the lone
+# walkers' path-difference jitter at the same ε. Dashed: the classical bound 0.5; dotted: where
+# each dip halves.
 
 # %%
-fig = noise.noise_figure(followed)
+fig = noiseplots.noise_figure(followed, predicted)
 if FIGURES:
     fig.savefig(Path(FIGURES) / "noise_visibility.png", dpi=110)
 plt.show()
 
 # %% [markdown]
-# ## The strength that halves each dip
+# ## The jitter: its spread and how it scales
+# σ_τ (λ_F) at each point, ε and launch distance r₁, and the log-log slopes in ε and in r₁.
 
 # %%
-bath = Bath()
-for d in range(followed.sizes["dip"]):
-    eps = float(followed.halving_noise[d])
-    mm2 = bath.diffusivity_mm2_per_s(eps, float(followed.memory[d]))
-    print(f"{followed.point_name.values[d]} dip at tau {float(followed.tau[d]):.2f} ({followed.classes.values[d]}): "
-          f"halved at eps = {eps:.2g} (1/k_F)^2/(T_F M_e) = {mm2:.2g} mm^2/s")
+print((noise.jitter_spread(jitter)).round(4).to_dataframe("sigma_tau").unstack("r1"))
+print(noise.scaling_exponents(jitter))
 
 # %% [markdown]
-# ## Unresolved runs: does the classifier still decide under small noise?
+# ## Bound pairs with noise from the encounter
+# The share of runs ending bound in each family (promenading one family: `hom.noise`) against ε.
 
 # %%
-p = analysis.probabilities(ds).probability.sel(outcome_class="unresolved")
-print((100 * p.max("tau")).round(1).to_pandas())
+survival = noise.bound_survival(analysis.open_sweep(BOUND))
+fig = noiseplots.survival_figure(survival)
+if FIGURES:
+    fig.savefig(Path(FIGURES) / "noise_bound.png", dpi=110)
+plt.show()
+print(survival.share.sel(family="bound").round(2).to_dataframe().unstack("noise")["share"])

@@ -39,12 +39,20 @@ def small_data(tmp_path_factory):
         "distinguishability": {**base, "points": [dict(base["points"][0], name="C d2/d1=1"),
                                                   dict(base["points"][0], name="C d2/d1=1.1", diameter_mm=[0.6, 0.66])]},
         "noise": {**base, "run": {**base["run"], "noise": [0.0, 0.01]}},
+        "noise_bound": {**base, "run": {**base["run"], "noise": [0.0, 0.01], "noise_start": "encounter"}},
         "parallel": {**{k: v for k, v in base.items() if k != "points"}, "experiment": "parallel",
                      "grid": {"kappa": [0.5, 1.0], "beta": [4.0]}, "tau": {"values": [0.0]}},
     }.items():
         out = d / f"{name}.nc"
         sweep.run_sweep(resolve(raw), out, progress=False)
         paths[name] = str(out)
+    from hom.jitter import jitter_dataset
+    from hom.plan import point_params
+
+    cfg = resolve(base)
+    jitter = jitter_dataset({"C": point_params(cfg, 0)}, eps=[0.01], r1=[8.0, 12.0, 16.0], pairs=4)
+    paths["jitter"] = str(d / "jitter.nc")
+    jitter.to_netcdf(paths["jitter"])
     return paths
 
 
@@ -57,7 +65,8 @@ def _params_for(name: str, data: dict) -> dict:
         "calibration": {"DATASET": data["calibration"], "FINE": data["calibration"]},
         "distinguishability": {"DATASET": data["distinguishability"], "OUT_OF_PHASE": data["out_of_phase"],
                                "LETTERS": ["C"]},
-        "noise": {"DATASET": data["noise"]},
+        "noise": {"DATASET": data["noise"], "FINE": data["paper"], "BOUND": data["noise_bound"],
+                  "JITTER": data["jitter"]},
         "dip_map": {"DATASET": data["paper"], "DIPS_OUT": data["paper"].replace(".nc", "_dips.csv")},
         "beyond": {"IN_PHASE": data["paper"], "OUT_OF_PHASE": data["out_of_phase"], "ANGLES": data["angles"],
                    "GIF": None},
