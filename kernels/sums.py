@@ -162,6 +162,14 @@ def slope_term(d: mat24d, a: wp.vec4d, w: wp.vec4d, q: HistoryQuadrature):
             wf + wp.cw_mul(gy, d[1]))
 
 
+@wp.func
+def add_slope(x: wp.vec4d, y: wp.vec4d, xx: wp.vec4d, xy: wp.vec4d, yy: wp.vec4d, d: mat24d, a: wp.vec4d,
+              w: wp.vec4d, q: HistoryQuadrature):
+    """A receiver's five lane sums with one source block's slope_term added."""
+    u, v, uu, uv, vv = slope_term(d, a, w, q)
+    return x + u, y + v, xx + uu, xy + uv, yy + vv
+
+
 def far_jacobian(stencil: int):
     """A @wp.func: the far nodes' push on droplets 0 and 1 of a pair at r0, r1 and its Jacobians
     with respect to their positions, at absolute step ``step``: (push0, push1, jac0, jac1). One
@@ -195,30 +203,10 @@ def far_jacobian(stencil: int):
             p1 = positions(hist, b, 1, now, g, q)
             a = q.damp[g]
             w = q.weight[g]
-            u, v, uu, uv, vv = slope_term(offsets4(r0, p0), a, w * k00, q)
-            x0 += u
-            y0 += v
-            a0 += uu
-            b0 += uv
-            c0 += vv
-            u1, v1, uu1, uv1, vv1 = slope_term(offsets4(r0, p1), a, w * k01, q)
-            x0 += u1
-            y0 += v1
-            a0 += uu1
-            b0 += uv1
-            c0 += vv1
-            u2, v2, uu2, uv2, vv2 = slope_term(offsets4(r1, p0), a, w * k10, q)
-            x1 += u2
-            y1 += v2
-            a1 += uu2
-            b1 += uv2
-            c1 += vv2
-            u3, v3, uu3, uv3, vv3 = slope_term(offsets4(r1, p1), a, w * k11, q)
-            x1 += u3
-            y1 += v3
-            a1 += uu3
-            b1 += uv3
-            c1 += vv3
+            x0, y0, a0, b0, c0 = add_slope(x0, y0, a0, b0, c0, offsets4(r0, p0), a, w * k00, q)
+            x0, y0, a0, b0, c0 = add_slope(x0, y0, a0, b0, c0, offsets4(r0, p1), a, w * k01, q)
+            x1, y1, a1, b1, c1 = add_slope(x1, y1, a1, b1, c1, offsets4(r1, p0), a, w * k10, q)
+            x1, y1, a1, b1, c1 = add_slope(x1, y1, a1, b1, c1, offsets4(r1, p1), a, w * k11, q)
         xy0 = lanes_total(b0)
         xy1 = lanes_total(b1)
         jac0 = wp.mat22d(lanes_total(a0), xy0, xy0, lanes_total(c0))
