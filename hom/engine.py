@@ -14,6 +14,7 @@ import warp as wp
 
 from hom import early_stop as early_stop_rule
 from hom import variables
+from hom.classify import UNBOUND_SEPARATION
 from hom.device import default_threads, init_warp
 from hom.errors import ParameterError
 from hom.kernels import status as status_codes
@@ -29,8 +30,10 @@ if TYPE_CHECKING:  # imported where used: a sweep steps without it (hom.store.lo
 __all__ = ["Ensemble", "Numerics", "run_batch", "simulate", "trajectories_dataset", "quadrature_struct"]
 
 #: [1/k_F] "encounter": noise starts the step after the droplets first come within this
-#: distance (two Faraday wavelengths: their wave packets, a few lambda_F wide, then overlap).
-ENCOUNTER_DISTANCE = 2.0 * 2.0 * math.pi
+#: distance, the classifier's UNBOUND_SEPARATION (30, 4.8 lambda_F): every bound state lies
+#: inside it (the straight chasers, the widest, at 3-4 lambda_F), and two lambda_F, tried first,
+#: missed F's circular chasers, which form without coming that close.
+ENCOUNTER_DISTANCE = UNBOUND_SEPARATION
 #: Noise onset step standing for "not yet" (an encounter still to come).
 _NEVER = 2**31 - 1
 

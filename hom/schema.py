@@ -80,7 +80,7 @@ SCHEMA: dict[str, dict[str, Key]] = {
                      "dataset dimension noise", 0.0, 100.0),
         "noise_start": Key((str, int, float), "launch", "T_F M_e", "launch, encounter, or [0, 100000]",
                            "when the noise starts: at the launch, at the encounter (the step after the droplets first "
-                           "come within 2 lambda_F of each other), or at a time", 0.0, 1e5,
+                           "come within 30 1/k_F, the classifier's unbound separation), or at a time", 0.0, 1e5,
                            choices=("launch", "encounter")),
         "early_stop": Key(bool, True, "", "true, false", "stop pairs that can no longer rebind "
                           "(docs/model.md section 5.3; outcomes unchanged)"),

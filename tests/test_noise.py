@@ -65,10 +65,10 @@ def test_noisy_pair_matches_the_numpy_reference_fed_the_same_numbers():
 
 
 def _pair(noise_start, steps, *, eps=0.02, split=None):
-    """A noisy pair launched 8 apart, stepped ``steps`` at dt 1/32 (one launch, or ``split``
-    launches), with its noise from ``noise_start``: (positions, onset time)."""
+    """A noisy pair launched 40 from the crossing, stepped ``steps`` at dt 1/32 (one launch, or
+    ``split`` launches), with its noise from ``noise_start``: (positions, onset time)."""
     p = ModelParams(kappa=0.9, beta=3.4, alpha_hat=0.0017, memory=6.07)
-    pos, vel = nominal_launch(1.0, p.speed, r1=16.0)
+    pos, vel = nominal_launch(1.0, p.speed, r1=40.0)
     ens = Ensemble(p, pos[None], vel[None], numerics=Numerics(dt=1 / 32, history=10.0), noise=eps,
                    noise_key=np.array([777]), noise_start=noise_start)
     for part in (split or [steps]):
@@ -92,10 +92,10 @@ def test_noise_from_a_time_is_noise_free_until_then_and_the_launchs_draws_after(
 def test_noise_from_the_encounter_starts_within_the_encounter_distance_in_any_chunking():
     from hom.engine import ENCOUNTER_DISTANCE
 
-    whole, onset = _pair("encounter", 400)
-    parts, onset_parts = _pair("encounter", 400, split=[37, 100, 263])
+    whole, onset = _pair("encounter", 1200)
+    parts, onset_parts = _pair("encounter", 1200, split=[37, 500, 663])
     np.testing.assert_array_equal(whole, parts)
-    assert onset == onset_parts and 0 < onset < 400 / 32
+    assert onset == onset_parts and 5 < onset < 1200 / 32
     before, _ = _pair("encounter", int(round(onset * 32)))
     quiet, _ = _pair("launch", int(round(onset * 32)), eps=0.0)
     np.testing.assert_array_equal(before, quiet)  # noise-free up to the onset

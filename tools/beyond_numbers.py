@@ -16,7 +16,7 @@ import numpy as np
 from hom import analysis, dipmap, noise
 from hom.params import Bath
 
-DATA = Path(__file__).resolve().parents[1] / "data"
+DATA = Path(__import__("os").environ.get("HOM_DATA", Path(__file__).resolve().parents[1] / "data"))
 
 
 def _counts(counts: dict) -> str:
@@ -56,27 +56,58 @@ def dip_map_numbers():
         print(f"| {letter} | {float(table.beta.sel(point=letter)):.2f} | {classes} | {text} |")
 
 
+#: The dips followed in data/noise_bound.nc: point -> its noise-free dips' tau there [lambda_F].
+BOUND_DIPS = {"A": (0.0,), "C": (0.95493, 2.148592), "F": (0.0, 2.546479)}
+
+
 def noise_numbers():
+    import xarray as xr
+
     ds = analysis.open_sweep(DATA / "noise.nc")
     f = noise.followed_dips(ds)
+    jitter = xr.open_dataset(DATA / "noise_jitter.nc")
+    r1 = float(analysis.config_of(ds)["launch"]["r1"])
+    pred = noise.predicted_visibility(f, analysis.open_sweep(DATA / "noise_fine.nc"), jitter, ds.tau.values, r1=r1)
     bath = Bath()
-    print("| point | dip τ₀ | filled by (ε = 0) | visibility at ε = 0, 1e-6, 1e-5, 1e-4, 1e-3 | halved at ε | in mm²/s |")
-    print("|---|---|---|---|---|---|")
     eps = list(f.noise.values)
+    shown = [e for e in (0.0, 1e-6, 1e-5, 1e-4, 1e-3) if e in eps]
+    print(f"Noise from the launch ({f.attrs['realisations']} realisations; 68 % intervals over realisation "
+          "resamples; the prediction: the noise-free curve of data/noise_fine.nc smeared by the lone walkers' jitter)\n")
+    print("| point | dip τ₀ | filled by (ε = 0) | visibility at ε = " + ", ".join(f"{e:g}" for e in shown)
+          + " | predicted | halved at ε | in mm²/s |")
+    print("|---|---|---|---|---|---|---|")
     for d in range(f.sizes["dip"]):
-        vis = ", ".join(f"{f.visibility.values[d][eps.index(e)]:.2f} ± {f.visibility_error.values[d][eps.index(e)]:.2f}"
-                        for e in (0.0, 1e-6, 1e-5, 1e-4, 1e-3) if e in eps)
+        vis = "; ".join(f"{f.visibility.values[d][eps.index(e)]:.2f} [{f.visibility_low.values[d][eps.index(e)]:.2f}, "
+                        f"{f.visibility_high.values[d][eps.index(e)]:.2f}]" for e in shown)
+        p = ", ".join(f"{pred[d][eps.index(e)]:.2f}" for e in shown)
         half = float(f.halving_noise[d])
-        mm2 = bath.diffusivity_mm2_per_s(half, float(f.memory[d]))
-        half_txt = f"{half:.2g}" if np.isfinite(half) else "—"
-        mm2_txt = f"{mm2:.2g}" if np.isfinite(mm2) else "—"
+        text = noise.halving_text(half, float(f.halving_low[d]), float(f.halving_high[d]))
+        mm2 = bath.diffusivity_mm2_per_s(half, float(f.memory[d])) if np.isfinite(half) else np.nan
         print(f"| {f.point_name.values[d]} | {float(f.tau[d]):.2f} | {f.classes.values[d].replace('_', ' ')} | {vis} | "
-              f"{half_txt} | {mm2_txt} |")
-    unresolved = analysis.probabilities(ds).probability.sel(outcome_class="unresolved").max("tau")
-    print("\nlargest P(unresolved) over tau, per point, at eps = 0 and at the smallest nonzero eps:")
-    for name in unresolved.point.values:
-        u = unresolved.sel(point=name).values
-        print(f"  {name}: {100 * u[0]:.1f} %, {100 * u[1]:.1f} % (eps = {eps[1]:g})")
+              f"{p} | {text} | {f'{mm2:.2g}' if np.isfinite(mm2) else '—'} |")
+    sigma = noise.jitter_spread(jitter)
+    print(f"\nThe jitter σ_τ (λ_F) of {jitter.sizes['pair']} lone-walker pairs at r₁ = {r1:g} (1/k_F), and its "
+          "log-log slopes in ε (at r₁ = 100) and in r₁ (at the middle ε):\n")
+    cols = [e for e in jitter.noise.values if e <= 1e-4]
+    print("| point | " + " | ".join(f"ε = {e:g}" for e in cols) + " | slope in ε | slope in r₁ (r₁ = "
+          + ", ".join(f"{r:g}" for r in jitter.r1.values) + ") |")
+    print("|---|" + "---|" * (len(cols) + 2))
+    slopes = noise.scaling_exponents(jitter.sel(noise=cols))
+    for name in jitter.point.values:
+        row = " | ".join(f"{float(sigma.sel(point=name, r1=r1, noise=e)):.3f}" for e in cols)
+        print(f"| {name} | {row} | {slopes[str(name)][0]:.2f} | {slopes[str(name)][1]:.2f} |")
+    s = noise.bound_survival(analysis.open_sweep(DATA / "noise_bound.nc"))
+    print("\nNoise from the encounter (data/noise_bound.nc, t = 500): share of runs ending bound, ± Wilson 1σ, "
+          "at the noise-free dips\n")
+    print("| point | τ | bound family at ε = 0 | " + " | ".join(f"ε = {e:g}" for e in s.noise.values) + " |")
+    print("|---|---|---|" + "---|" * s.sizes["noise"])
+    for name, taus in BOUND_DIPS.items():
+        for tau in taus:
+            cell = s.sel(point=name).sel(tau=tau, method="nearest")
+            fam = [str(x) for x in cell.family.values if x != "bound" and float(cell.share.sel(family=x)[0]) > 0.1]
+            row = " | ".join(f"{float(cell.share.sel(family='bound')[k]):.2f} ± {float(cell.share_error.sel(family='bound')[k]):.2f}"
+                             for k in range(s.sizes["noise"]))
+            print(f"| {name} | {float(cell.tau):.2f} | {', '.join(fam) or '—'} | {row} |")
 
 
 if __name__ == "__main__":
