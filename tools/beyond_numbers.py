@@ -74,8 +74,8 @@ def noise_numbers():
     print(f"Noise from the launch ({f.attrs['realisations']} realisations; 68 % intervals over realisation "
           "resamples; the prediction: the noise-free curve of data/noise_fine.nc smeared by the lone walkers' jitter)\n")
     print("| point | dip τ₀ | filled by (ε = 0) | visibility at ε = " + ", ".join(f"{e:g}" for e in shown)
-          + " | predicted | halved at ε | in mm²/s |")
-    print("|---|---|---|---|---|---|---|")
+          + " | predicted | halved at ε | predicted halving | in mm²/s |")
+    print("|---|---|---|---|---|---|---|---|")
     for d in range(f.sizes["dip"]):
         vis = "; ".join(f"{f.visibility.values[d][eps.index(e)]:.2f} [{f.visibility_low.values[d][eps.index(e)]:.2f}, "
                         f"{f.visibility_high.values[d][eps.index(e)]:.2f}]" for e in shown)
@@ -84,7 +84,10 @@ def noise_numbers():
         text = noise.halving_text(half, float(f.halving_low[d]), float(f.halving_high[d]))
         mm2 = bath.diffusivity_mm2_per_s(half, float(f.memory[d])) if np.isfinite(half) else np.nan
         print(f"| {f.point_name.values[d]} | {float(f.tau[d]):.2f} | {f.classes.values[d].replace('_', ' ')} | {vis} | "
-              f"{p} | {text} | {f'{mm2:.2g}' if np.isfinite(mm2) else '—'} |")
+              f"{p} | {text} | {noise.halving_text(noise.halving(f.noise.values, pred[d]))} | "
+              f"{f'{mm2:.2g}' if np.isfinite(mm2) else '—'} |")
+    gap = pred - f.visibility.values
+    print(f"\npredicted minus measured visibility over every dip and eps: {np.nanmin(gap):+.2f} to {np.nanmax(gap):+.2f}")
     sigma = noise.jitter_spread(jitter)
     print(f"\nThe jitter σ_τ (λ_F) of {jitter.sizes['pair']} lone-walker pairs at r₁ = {r1:g} (1/k_F), and its "
           "log-log slopes in ε (at r₁ = 100) and in r₁ (at the middle ε):\n")

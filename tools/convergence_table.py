@@ -14,7 +14,7 @@ import pathlib
 
 import hom.analysis as analysis
 
-ROOT = pathlib.Path(__file__).resolve().parents[1] / "data" / "convergence"
+ROOT = pathlib.Path(__import__("os").environ.get("HOM_DATA", pathlib.Path(__file__).resolve().parents[1] / "data")) / "convergence"
 COMPARISONS = [("tol 2e-7 -> 1e-6", "tol2e-7", "tol1e-6"), ("tol 2e-7 -> 1e-5", "tol2e-7", "tol1e-5"),
                ("tol 2e-7 -> 1e-4", "tol2e-7", "tol1e-4"), ("dt 1/16 -> 1/32 (tol 1e-4)", "tol1e-4", "dt32")]
 CORNER = [("dt 1/16 -> 1/32", "corner_base", "corner_dt32"), ("tol 1e-4 -> 1e-6", "corner_base", "corner_tol1e-6")]
