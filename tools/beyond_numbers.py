@@ -102,15 +102,17 @@ def noise_numbers():
     s = noise.bound_survival(analysis.open_sweep(DATA / "noise_bound.nc"))
     print("\nNoise from the encounter (data/noise_bound.nc, t = 500): share of runs ending bound, ± Wilson 1σ, "
           "at the noise-free dips\n")
-    print("| point | τ | bound family at ε = 0 | " + " | ".join(f"ε = {e:g}" for e in s.noise.values) + " |")
-    print("|---|---|---|" + "---|" * s.sizes["noise"])
+    print("| point | τ | bound family at ε = 0 | " + " | ".join(f"ε = {e:g}" for e in s.noise.values)
+          + " | bound share halved at ε |")
+    print("|---|---|---|" + "---|" * (s.sizes["noise"] + 1))
     for name, taus in BOUND_DIPS.items():
         for tau in taus:
             cell = s.sel(point=name).sel(tau=tau, method="nearest")
             fam = [str(x) for x in cell.family.values if x != "bound" and float(cell.share.sel(family=x)[0]) > 0.1]
             row = " | ".join(f"{float(cell.share.sel(family='bound')[k]):.2f} ± {float(cell.share_error.sel(family='bound')[k]):.2f}"
                              for k in range(s.sizes["noise"]))
-            print(f"| {name} | {float(cell.tau):.2f} | {', '.join(fam) or '—'} | {row} |")
+            half = noise.halving(s.noise.values, cell.share.sel(family="bound").values)
+            print(f"| {name} | {float(cell.tau):.2f} | {', '.join(fam) or '—'} | {row} | {noise.halving_text(half)} |")
 
 
 if __name__ == "__main__":
