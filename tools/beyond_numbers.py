@@ -23,37 +23,130 @@ def _counts(counts: dict) -> str:
     return ", ".join(f"{k} {n}" for k, n in counts.items() if n) or "—"
 
 
-def dip_map_numbers():
+def _seen_in(table, drag, lo, hi):
+    sel = np.flatnonzero(np.isclose(table.drag.values, drag) & (table.beta.values >= lo - 1e-9) & (table.beta.values < hi))
+    return table.isel(point=sel)
+
+
+def dip_map_numbers(section: bool = False):
+    """The dip map's tables (and, with ``section``, the whole section of docs/beyond.md up to
+    its numerics, with every count in its words computed here)."""
     ds = analysis.open_sweep(DATA / "dip_map.nc")
     rows = analysis.dip_table(ds)
     table = dipmap.map_table(ds, rows)
-    print("| C | points | with a dip | visibility > 0.5 | median dips | above 20 % at some τ (the paper's markers) "
-          "| family of the most visible dip |")
-    print("|---|---|---|---|---|---|---|")
-    for drag, v in dipmap.where_dips_live(table).items():
-        print(f"| {drag:g} | {v['points']} | {v['with_dip']} | {v['visibility_above_half']} | {v['median_dips']:g} | "
-              f"{_counts(v['seen'])} | {_counts(v['families'])} |")
-    print("\n| C | β range | points | with a dip | visibility > 0.5 | above 20 % at some τ (the paper's markers) "
-          "| most visible dip filled by |")
-    print("|---|---|---|---|---|---|---|")
+    live = dipmap.where_dips_live(table)
+    out = []
+    out.append("| C | points | with a dip | visibility > 0.5 | median dips | above 20 % at some τ (the paper's markers) "
+               "| family of the most visible dip |")
+    out.append("|---|---|---|---|---|---|---|")
+    for drag, v in live.items():
+        out.append(f"| {drag:g} | {v['points']} | {v['with_dip']} | {v['visibility_above_half']} | {v['median_dips']:g} | "
+                   f"{_counts(v['seen'])} | {_counts(v['families'])} |")
+    by_beta = ["| C | β range | points | with a dip | visibility > 0.5 | above 20 % at some τ (the paper's markers) "
+               "| most visible dip filled by |", "|---|---|---|---|---|---|---|"]
+    bins = ((3, 5), (5, 10), (10, 20), (20, 26))
     for drag in sorted({float(c) for c in table.drag.values}):
-        for lo, hi in ((3, 5), (5, 10), (10, 20), (20, 26)):
-            sel = np.flatnonzero(np.isclose(table.drag.values, drag) & (table.beta.values >= lo - 1e-9)
-                                 & (table.beta.values < hi))
-            sub = table.isel(point=sel)
+        for lo, hi in bins:
+            sub = _seen_in(table, drag, lo, hi)
             fams = [dipmap.FAMILY_CODES[int(f)] for f in sub.deepest_family.values]
             count = _counts({f: fams.count(f) for f in dipmap.FAMILY_CODES})
-            print(f"| {drag:g} | [{lo}, {hi}) | {sub.sizes['point']} | {int((sub.n_dips > 0).sum())} | "
-                  f"{int((sub.deepest_visibility > 0.5).sum())} | {_counts(dipmap.seen_counts(sub))} | {count} |")
-    print("\n| point | β | above 20 % at some τ | dips (τ: visibility ± error, filled by) |")
-    print("|---|---|---|---|")
+            by_beta.append(f"| {drag:g} | [{lo}, {hi}) | {sub.sizes['point']} | {int((sub.n_dips > 0).sum())} | "
+                           f"{int((sub.deepest_visibility > 0.5).sum())} | {_counts(dipmap.seen_counts(sub))} | {count} |")
+    paper = ["| point | β | above 20 % at some τ | dips (τ: visibility ± error, filled by) |", "|---|---|---|---|"]
     seen = analysis.classes_seen(ds)
     for letter in dipmap.PAPER_LETTERS:
         mine = [r for r in rows if r["point"] == letter and r["depth"] > 0]
         text = "; ".join(f"{r['tau']:.2f}: {r['visibility']:.2f} ± {r.get('visibility_error', np.nan):.2f}, "
                          f"{', '.join(c.replace('_', ' ') for c in r['classes']) or '—'}" for r in mine) or "none"
         classes = ", ".join(c.replace("_", " ") for c in seen[letter]["classes"]) or "none"
-        print(f"| {letter} | {float(table.beta.sel(point=letter)):.2f} | {classes} | {text} |")
+        paper.append(f"| {letter} | {float(table.beta.sel(point=letter)):.2f} | {classes} | {text} |")
+    if not section:
+        print("\n".join(out + [""] + by_beta + [""] + paper))
+        return
+    n_dips = sum(1 for r in rows if r["depth"] > 0)
+    lo17, lo33 = _seen_in(table, 0.17, 3, 5), _seen_in(table, 0.33, 3, 5)
+    mid17, mid33 = _seen_in(table, 0.17, 5, 10), _seen_in(table, 0.33, 5, 10)
+    hi17, hi33 = _seen_in(table, 0.17, 10, 20), _seen_in(table, 0.33, 10, 20)
+    top = table.isel(point=np.flatnonzero(table.beta.values >= 20 - 1e-9))
+    sc = dipmap.seen_counts
+    s17, s33 = live[0.17], live[0.33]
+    v17_low = int((_seen_in(table, 0.17, 3, 10).deepest_visibility > 0.5).sum())
+    n17_low = _seen_in(table, 0.17, 3, 10).sizes["point"]
+    v17_high = int((_seen_in(table, 0.17, 10, 26).deepest_visibility > 0.5).sum())
+    n17_high = _seen_in(table, 0.17, 10, 26).sizes["point"]
+    only_chasing17 = sum(1 for f in dipmap.seen_families(hi17) if f == ["chasing"])
+    commit = str(ds.attrs.get("git_commit", "?"))[:7]
+    print(f"""## Where do HOM-like dips live? The dip map
+
+The paper measured six points and found dips at all of them. Preset `dip_map` asks whether that
+is generic: both drags (C = 0.17 and 0.33), droplet diameters 0.6–1.0 mm in nine steps, and along
+each (C, diameter) curve ten forcings Γ/Γ_F spaced evenly in log β from β = 3 (the paper's lower
+limit) to β = 25 (above its "chasing or uncorrelated" β = 20), with A–F added on their own
+curves: 186 points × 19 τ × 30 realisations, a_A = 1.7, the growth-rate α (`data/dip_map.nc`, made
+by {commit}; its {n_dips} dips with their errors and significance in `data/dip_map_dips.nc`;
+`notebooks/dip_map.py`; the tables below are `python tools/beyond_numbers.py dip_map`). A dip is
+one the calibrated detector finds (family-wise 5 % on flat curves; the dataset page), so a
+shallow wiggle of 30 runs is not counted.
+
+```{{figure}} _static/figures/dip_map_bath.png
+:alt: the dip map over (diameter, Γ/Γ_F)
+
+The dip map over (diameter, Γ/Γ_F), one row per drag C (`data/dip_map.nc`, 30 realisations per
+τ): the most visible dip's visibility, the number of dips, and the family filling the most
+visible dip; the paper's points A–F starred. Click for full size.
+```
+
+```{{figure}} _static/figures/dip_map_beta_kappa.png
+:alt: the dip map on the paper's (κ, β) axes
+
+The same map on the paper's (κ, β) axes (β logarithmic; dashed β = 3, dotted β = 20), to lay over
+its parameter-space figure. Click for full size.
+```
+
+{chr(10).join(out)}
+
+By β along the curves:
+
+{chr(10).join(by_beta)}
+
+The paper's six points in the map, each dip with its error:
+
+{chr(10).join(paper)}
+
+**Against the paper, by its own statistic.** The paper's parameter-space figure marks, at each
+point, every family seen with probability above 20 % at some τ in 0 ≤ τ ≤ 18/2π, and says of
+it: at C = 0.17, orbiting at low memory, promenading at mid memory and "only chasing" at high
+memory; at C = 0.33, promenading and orbiting at low memory, promenading and chasing at mid
+memory, only chasing at high memory; above β = 20, chasing or uncorrelated. The map, read the
+same way (the "above 20 %" column): at C = 0.17 and β < 5, {sc(lo17)['orbiting']} of
+{lo17.sizes['point']} points have orbits above 20 % and {sc(lo17)['promenading']} promenaders; from 5
+to 10, {sc(mid17)['promenading']} of {mid17.sizes['point']} have promenaders; from 10 to 20,
+{sc(hi17)['chasing']} of {hi17.sizes['point']} have chasers ({only_chasing17} chasers alone) and
+{sc(hi17)['none']} no class above 20 % at all. At C = 0.33 and β < 5, {sc(lo33)['promenading']} of
+{lo33.sizes['point']} have promenaders and {sc(lo33)['orbiting']} orbits; from 5 to 10,
+{sc(mid33)['promenading']} of {mid33.sizes['point']} promenaders and {sc(mid33)['chasing']} chasers;
+from 10 to 20, {sc(hi33)['chasing']} of {hi33.sizes['point']} chasers and {sc(hi33)['promenading']}
+promenaders. Above β = 20, {sc(top)['chasing']} of {top.sizes['point']} points have chasers and
+{sc(top)['none']} none: the paper's "chasing or uncorrelated". So the map agrees with the paper's
+statistic family by family and band by band, with one difference: at C = 0.17, β 10–20, where
+the paper has only chasing, {sc(hi17)['none']} of {hi17.sizes['point']} points have no class above
+20 % (no class in more than 6 of the 30 runs at any τ) and {sc(hi17)['promenading']} keep
+promenaders. The family that fills each point's *most visible* dip (the last column) is a
+different statistic, one the paper does not use; it ranks orbits lower at C = 0.33, β < 5
+(orbits fill the most visible dip at {sum(1 for f in lo33.deepest_family.values if dipmap.FAMILY_CODES[int(f)] == 'orbiting')} of
+{lo33.sizes['point']} points there, where {sc(lo33)['orbiting']} have orbits above 20 %): at
+{sum(1 for f in lo33.deepest_family.values if dipmap.FAMILY_CODES[int(f)] == 'promenading')} of them the promenading dip is the
+more visible one.
+
+In numbers: **HOM-like dips are generic in walker pairs.** {s17['with_dip'] + s33['with_dip']} of the
+186 points have at least one dip ({s17['with_dip']} of {s17['points']} at C = 0.17, {s33['with_dip']} of
+{s33['points']} at C = 0.33), with a median of {s17['median_dips']:g} and {s33['median_dips']:g} dips per point. How visible they
+are depends on the drag and on β: at C = 0.33, {s33['visibility_above_half']} of {s33['points']} points
+have a dip more visible than the classical bound 0.5; at C = 0.17, {s17['visibility_above_half']} of
+{s17['points']} do, nearly all of them below β = 10 ({v17_low} of {n17_low} there, {v17_high} of
+{n17_high} at β ≥ 10). The six paper points sit where the map puts their families (the table
+above).
+""")
 
 
 #: The dips followed in data/noise_bound.nc: point -> its noise-free dips' tau there [lambda_F].
@@ -118,4 +211,7 @@ def noise_numbers():
 if __name__ == "__main__":
     ap = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     ap.add_argument("table", choices=("dip_map", "noise"), help="which section's numbers")
-    {"dip_map": dip_map_numbers, "noise": noise_numbers}[ap.parse_args().table]()
+    ap.add_argument("--section", action="store_true",
+                    help="dip_map: print the whole dip-map section of docs/beyond.md, its words' counts computed")
+    args = ap.parse_args()
+    dip_map_numbers(args.section) if args.table == "dip_map" else noise_numbers()
