@@ -40,7 +40,8 @@ def estimate(cfg: SweepConfig, *, threads: int | None = None) -> tuple[float, fl
 
     run = cfg.section("run")
     threads = threads or default_threads(run["device"])
-    chunk = Chunk(0, len(cfg.taus) // 2, 0, min(PROBE_RUNS, run["realisations"]))
+    chunk = Chunk(0, len(cfg.taus) // 2, 0, min(PROBE_RUNS, run["realisations"]), angle=0 if cfg.angles else -1,
+                  noise=0 if cfg.noises else -1)
     pos, vel, flips = chunk_launch(cfg, chunk)
     numerics = run_numerics(cfg, 0)
     kw = dict(numerics=numerics, device=run["device"], threads=1, split_flip=flips)
@@ -49,7 +50,7 @@ def estimate(cfg: SweepConfig, *, threads: int | None = None) -> tuple[float, fl
     run_batch(point_params(cfg, 0), pos, vel, t_end=PROBE_TIME, **kw)
     probe = time.perf_counter() - t0
     per_term = probe / (pos.shape[0] * PROBE_TIME * _work(cfg, 0))  # s per term, one thread
-    per_point_runs = len(cfg.taus) * run["realisations"] * len(cfg.angles or [0])
+    per_point_runs = len(cfg.taus) * run["realisations"] * len(cfg.angles or [0])  # each noise strength below
     noises = cfg.noises or [run["noise"]]
     full = quiet = 0.0
     for k in range(len(cfg.points)):

@@ -101,3 +101,10 @@ def test_every_tool_honours_help_without_side_effects(tool):
     assert res.returncode == 0 and res.stdout.startswith("usage:"), res.stderr
     after = subprocess.run(["git", "status", "--porcelain"], capture_output=True, text=True, cwd=ROOT).stdout
     assert after == before
+
+
+@pytest.mark.parametrize("preset", ["angles", "noise"])
+def test_dry_run_estimates_sweeps_with_an_axis(preset):
+    res = _hom("sweep", "--preset", preset, "--dry-run")
+    assert res.returncode == 0, res.stderr
+    assert "# estimated wall time:" in res.stdout and "probe" in res.stdout
