@@ -11,13 +11,13 @@ after a plain ``import hom``.
 
 __version__ = "0.1.0"
 
-_LAZY = {"simulate": "hom.engine", "Ensemble": "hom.engine", "Numerics": "hom.numerics",
+_LAZY = {"simulate": "hom.batch", "Ensemble": "hom.engine", "Numerics": "hom.numerics",
          "ModelParams": "hom.params", "from_bath": "hom.params"}
 
 
 #: The public submodules, importable as attributes of ``hom``.
 SUBMODULES = ("analysis", "plots", "config", "params", "sweep", "engine", "numerics", "store", "classify",
-              "early_stop", "free_walker", "distinguish", "dips", "diptable", "summary", "rerun", "animate", "calibration", "bench",
+              "early_stop", "free_walker", "distinguish", "dips", "diptable", "summary", "batch", "rerun", "animate", "calibration", "bench",
               "reference", "launch", "schema", "errors")
 
 

@@ -35,7 +35,7 @@ def _work(cfg: SweepConfig, point: int) -> float:
 
 def estimate(cfg: SweepConfig, *, threads: int | None = None) -> tuple[float, float, str]:
     """(low, high) estimated wall time [s] of the whole sweep on ``threads`` threads, and how."""
-    from hom.engine import run_batch
+    from hom.batch import run_batch
     from hom.plan import Chunk, chunk_launch, point_params, run_numerics
 
     run = cfg.section("run")

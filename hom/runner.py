@@ -19,7 +19,7 @@ import numpy as np
 from hom.classify import classify
 from hom.config import SweepConfig, resolve
 from hom.device import default_threads, device_summary, init_warp
-from hom.engine import run_batch
+from hom.batch import run_batch
 from hom.errors import HomError, ConfigError
 from hom.numerics import CPU_LAUNCH_TRAJECTORIES, GPU_LAUNCH_TRAJECTORIES
 from hom.params import DropletParams

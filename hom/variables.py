@@ -1,6 +1,6 @@
 """The one table of dataset variables and coordinates: name, unit and long_name (CF attributes).
 
-Sweep parts, assembled sweep datasets and :func:`hom.engine.simulate`'s trajectories all take
+Sweep parts, assembled sweep datasets and :func:`hom.batch.simulate`'s trajectories all take
 their attributes from here. Model-unit quantities have units "1" and name their scale
 (:mod:`hom.cf`); categorical variables carry CF flag_values / flag_meanings.
 """

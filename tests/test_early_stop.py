@@ -9,7 +9,8 @@ import pytest
 from scipy import integrate, special
 
 from hom import early_stop
-from hom.engine import Ensemble, Numerics, run_batch
+from hom.batch import run_batch
+from hom.engine import Ensemble, Numerics
 from hom.free_walker import impulse_responses
 from hom.params import ModelParams, sideways_mass
 

@@ -1,7 +1,8 @@
 import numpy as np
 import pytest
 
-from hom.engine import Numerics, simulate
+from hom.batch import simulate
+from hom.engine import Numerics
 from hom.errors import ParameterError
 from hom.launch import hom_launch, nominal_launch
 from hom.params import ModelParams

@@ -79,7 +79,7 @@ def test_compare_finds_real_differences_on_an_angle_axis(promenaders, tmp_path, 
     (diff,) = result["differences"]
     assert diff["angle"] == 120.0 and diff["realisation"] == 2 and diff["b"] == "orbit_large"
     assert result["max_abs_dp"] == pytest.approx(1 / 3)
-    assert cli.main(["compare", str(a), str(b), "--strict"]) == 1
+    assert cli.main(["compare", str(a), str(b), "--strict", "--json"]) == 1
     assert json.loads(capsys.readouterr().out)["outcomes_differ"] == 1
     assert cli.main(["compare", str(a), str(b)]) == 0
     assert cli.main(["compare", str(a), str(a), "--strict"]) == 0

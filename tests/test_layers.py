@@ -29,11 +29,13 @@ GRAPH = {name: imports(path) - {name} for name, path in MODULES.items()}
 
 #: module -> modules it must never import (directly); with no cycles this fixes the direction.
 FORBIDDEN = {
-    "hom.analysis": {"hom.engine", "hom.runner", "hom.sweep", "hom.rerun", "hom.device", "hom.plan", "hom.cli"},
-    "hom.distinguish": {"hom.engine", "hom.runner", "hom.sweep", "hom.rerun", "hom.device", "hom.plan"},
-    "hom.engine": {"hom.sweep", "hom.runner", "hom.plan", "hom.store", "hom.config", "hom.rerun", "hom.analysis"},
-    "hom.classify": {"hom.engine", "hom.device", "hom.runner", "hom.numerics"},
-    "hom.plots": {"hom.engine", "hom.runner", "hom.sweep", "hom.rerun", "hom.device", "hom.plan", "hom.store"},
+    "hom.analysis": {"hom.engine", "hom.batch", "hom.runner", "hom.sweep", "hom.rerun", "hom.device", "hom.plan", "hom.cli"},
+    "hom.distinguish": {"hom.engine", "hom.batch", "hom.runner", "hom.sweep", "hom.rerun", "hom.device", "hom.plan"},
+    "hom.engine": {"hom.sweep", "hom.runner", "hom.plan", "hom.store", "hom.config", "hom.rerun", "hom.analysis",
+                   "hom.batch"},
+    "hom.batch": {"hom.sweep", "hom.runner", "hom.plan", "hom.store", "hom.config", "hom.rerun", "hom.analysis"},
+    "hom.classify": {"hom.engine", "hom.batch", "hom.device", "hom.runner", "hom.numerics"},
+    "hom.plots": {"hom.engine", "hom.batch", "hom.runner", "hom.sweep", "hom.rerun", "hom.device", "hom.plan", "hom.store"},
     "hom.config": {"hom.engine", "hom.device", "hom.runner", "hom.plan", "hom.store", "hom.sweep"},
     "hom.plan": {"hom.engine", "hom.runner", "hom.store", "hom.sweep", "hom.rerun"},
     "hom.store": {"hom.engine", "hom.runner", "hom.sweep", "hom.rerun", "hom.analysis"},
@@ -78,4 +80,5 @@ def test_modules_stay_small():
 
 
 def test_the_graph_is_read():
-    assert "hom.engine" in GRAPH["hom.runner"] and "hom.kernels.walker" in GRAPH["hom.engine"]
+    assert "hom.batch" in GRAPH["hom.runner"] and "hom.engine" in GRAPH["hom.batch"]
+    assert "hom.kernels.walker" in GRAPH["hom.engine"]

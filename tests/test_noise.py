@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 import warp as wp
 
-from hom.engine import Ensemble, Numerics, simulate
+from hom.batch import simulate
+from hom.engine import Ensemble, Numerics
 from hom.kernels import walker
 from hom.launch import nominal_launch
 from hom.params import ModelParams

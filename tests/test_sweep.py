@@ -536,6 +536,8 @@ def test_hom_command_subcommands(tiny_run, capsys):
     assert cli.main(["summary", str(tiny_run)]) == 0
     assert "tau/lambda_F" in capsys.readouterr().out
     assert cli.main(["compare", str(tiny_run), str(tiny_run), "--strict"]) == 0
+    assert "0 of 4 outcomes differ" in capsys.readouterr().out
+    assert cli.main(["compare", str(tiny_run), str(tiny_run), "--json"]) == 0
     assert '"outcomes_differ": 0' in capsys.readouterr().out
     assert cli.main(["explain", str(tiny_run)]) == 0
     assert "unresolved of 4 runs" in capsys.readouterr().out
