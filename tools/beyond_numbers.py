@@ -23,6 +23,10 @@ def _counts(counts: dict) -> str:
     return ", ".join(f"{k} {n}" for k, n in counts.items() if n) or "—"
 
 
+def _medians(a: float, b: float) -> str:
+    return f"{a:g} dips per point at both drags" if a == b else f"{a:g} and {b:g} dips per point"
+
+
 def _seen_in(table, drag, lo, hi):
     sel = np.flatnonzero(np.isclose(table.drag.values, drag) & (table.beta.values >= lo - 1e-9) & (table.beta.values < hi))
     return table.isel(point=sel)
@@ -140,7 +144,7 @@ more visible one.
 
 In numbers: **HOM-like dips are generic in walker pairs.** {s17['with_dip'] + s33['with_dip']} of the
 186 points have at least one dip ({s17['with_dip']} of {s17['points']} at C = 0.17, {s33['with_dip']} of
-{s33['points']} at C = 0.33), with a median of {s17['median_dips']:g} and {s33['median_dips']:g} dips per point. How visible they
+{s33['points']} at C = 0.33), with a median of {_medians(s17['median_dips'], s33['median_dips'])}. How visible they
 are depends on the drag and on β: at C = 0.33, {s33['visibility_above_half']} of {s33['points']} points
 have a dip more visible than the classical bound 0.5; at C = 0.17, {s17['visibility_above_half']} of
 {s17['points']} do, nearly all of them below β = 10 ({v17_low} of {n17_low} there, {v17_high} of
