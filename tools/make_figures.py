@@ -107,10 +107,18 @@ def figures():
         dipmap.dip_map_figure(table, axes="bath").savefig(OUT / "dip_map_bath.png", dpi=100)
         dipmap.dip_map_figure(table, axes="beta_kappa").savefig(OUT / "dip_map_beta_kappa.png", dpi=100)
     if (DATA / "noise.nc").exists():
-        from hom import noise
+        import xarray as xr
 
-        noise.noise_figure(noise.followed_dips(analysis.open_sweep(DATA / "noise.nc"))).savefig(
-            OUT / "noise_visibility.png", dpi=110)
+        from hom import noise, noiseplots
+
+        ds = analysis.open_sweep(DATA / "noise.nc")
+        followed = noise.followed_dips(ds)
+        predicted = noise.predicted_visibility(followed, analysis.open_sweep(DATA / "noise_fine.nc"),
+                                               xr.open_dataset(DATA / "noise_jitter.nc"), ds.tau.values,
+                                               r1=float(analysis.config_of(ds)["launch"]["r1"]))
+        noiseplots.noise_figure(followed, predicted).savefig(OUT / "noise_visibility.png", dpi=110)
+        noiseplots.survival_figure(noise.bound_survival(analysis.open_sweep(DATA / "noise_bound.nc"))).savefig(
+            OUT / "noise_bound.png", dpi=100)
 
 
 def films():
