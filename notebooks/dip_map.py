@@ -22,8 +22,9 @@
 # The 43 points whose droplet relaxes fastest (κ < 0.3125, all at C = 0.33) run at dt = 1/32, the
 # lightest (κ = 0.145) at 1/64, the others at 1/16 (the dataset's coordinate `dt`): the step is at
 # most κ/5, which the paired 120-run checks support (docs, "Numerics across the map").
-# For every point: its dips with bootstrap errors (`hom.dips`), the visibility of the most
-# visible one, how many there are, and which family of classes fills it.
+# For every point: its significant dips with their errors (`hom.dips`: a detector calibrated on
+# dip-free curves), the visibility of the most visible one, how many there are, which family
+# fills it, and the paper's own statistic, the families above 20 % at some τ.
 
 # %% tags=["parameters"]
 DATASET = "../data/dip_map.nc"
