@@ -49,6 +49,10 @@ def noise_figure(followed: xr.Dataset, predicted: np.ndarray | None = None):
     return fig
 
 
+#: Each family's colour (the paper's: promenading red, orbiting green, chasing blue), bound black.
+FAMILY_COLOUR = {"promenading": "tab:red", "orbiting": "tab:green", "chasing": "tab:blue", "bound": "k"}
+
+
 def survival_figure(survival: xr.Dataset):
     """Noise from the encounter: the share of runs ending bound (each family and all) against eps,
     one panel per point and dip tau, with Wilson 1-sigma bars."""
@@ -64,8 +68,10 @@ def survival_figure(survival: xr.Dataset):
                 s = survival.sel(point=name, tau=tau, family=family)
                 if float(s.share.max()) <= 0:
                     continue
+                bound = family == "bound"
                 ax.errorbar(shown, s.share.values, yerr=s.share_error.values, marker="o", ms=2.5, capsize=1.5,
-                            lw=1 if family != "bound" else 1.8, label=str(family))
+                            lw=2.4 if bound else 1.2, ls="--" if bound else "-", color=FAMILY_COLOUR.get(str(family)),
+                            label=str(family), zorder=1 if bound else 2)
             ax.set_xscale("log")
             ax.set_ylim(-0.05, 1.05)
             ax.set_title(f"{name}, τ = {tau:.2f}", fontsize=8)
@@ -73,6 +79,10 @@ def survival_figure(survival: xr.Dataset):
                 ax.set_ylabel("share of runs")
             if r == len(points) - 1:
                 ax.set_xlabel("ε (noise from the encounter)")
-    axes[0, -1].legend(fontsize=6, loc="lower left")
+    for family, colour in FAMILY_COLOUR.items():
+        axes[0, -1].plot([], [], color=colour, ls="--" if family == "bound" else "-", label=family)
+    handles, labels = axes[0, -1].get_legend_handles_labels()
+    unique = dict(zip(labels, handles))
+    axes[0, -1].legend([unique[f] for f in FAMILY_COLOUR], list(FAMILY_COLOUR), fontsize=6, loc="upper right")
     fig.tight_layout()
     return fig
