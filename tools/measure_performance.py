@@ -29,7 +29,7 @@ def _cpu() -> str:
 
 
 def measure(python: str, rounds: int) -> dict:
-    checkout = Path(python).resolve().parents[2]
+    checkout = Path(python).absolute().parents[2]  # the venv's checkout (not where its interpreter links to)
     out = {"python": python, "checkout": str(checkout), "cpu": _cpu(), "paper_wall_s": [], "bench": None}
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=checkout, capture_output=True, text=True)
     out["commit"] = commit.stdout.strip()
