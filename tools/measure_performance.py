@@ -3,7 +3,7 @@
 checkout or another commit's (its interpreter), interleaved so a slow spell of the machine hits
 both; and the markdown tables of docs/performance.md from what was measured.
 
-    python tools/measure_performance.py run --label NAME [--python OTHER/.venv/bin/python] [--rounds 2]
+    python tools/measure_performance.py run --label NAME=PYTHON [--label NAME=PYTHON ...] [--rounds 3]
     python tools/measure_performance.py table      # docs/_performance.md from data/performance/*.json
 """
 
@@ -28,59 +28,85 @@ def _cpu() -> str:
     return platform.processor()
 
 
-def measure(python: str, rounds: int) -> dict:
-    checkout = Path(python).absolute().parents[2]  # the venv's checkout (not where its interpreter links to)
-    out = {"python": python, "checkout": str(checkout), "cpu": _cpu(), "paper_wall_s": [], "bench": None}
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=checkout, capture_output=True, text=True)
-    out["commit"] = commit.stdout.strip()
+def _checkout(python: str) -> Path:
+    return Path(python).absolute().parents[2]  # the venv's checkout (not where its interpreter links to)
+
+
+def _one_round(python: str, tmp: str, k: int) -> dict:
+    """One timed paper sweep, one bench and one profile of a checkout."""
+    checkout = _checkout(python)
+    t0 = time.perf_counter()
+    subprocess.run([python, "-m", "hom.sweep", "--preset", "paper", "--out", f"{tmp}/paper{k}.nc", "--quiet"],
+                   cwd=checkout, check=True, capture_output=True)
+    wall = time.perf_counter() - t0
+    bench = Path(tmp) / f"bench{k}.json"
+    subprocess.run([python, "-m", "hom.bench", "--repeats", "5", "--no-reference", "--json", str(bench)],
+                   cwd=checkout, check=True, capture_output=True)
+    prof = subprocess.run([python, str(PROFILE)], cwd=checkout, check=True, capture_output=True, text=True)
+    return {"paper_wall_s": wall, "bench": json.loads(bench.read_text()),
+            "profile": [line for line in prof.stdout.splitlines() if line.startswith(("preset", "|"))]}
+
+
+def measure(pythons: dict, rounds: int) -> dict:
+    """Every checkout measured round after round, interleaved, so a slow spell hits all alike."""
+    out = {}
+    for label, python in pythons.items():
+        checkout = _checkout(python)
+        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=checkout, capture_output=True, text=True)
+        out[label] = {"python": python, "checkout": str(checkout), "cpu": _cpu(), "commit": commit.stdout.strip(),
+                      "rounds": []}
     with tempfile.TemporaryDirectory() as tmp:
-        subprocess.run([python, "-m", "hom.sweep", "--preset", "tiny", "--out", f"{tmp}/warm.nc", "--quiet"],
-                       cwd=checkout, check=True, capture_output=True)
+        for label, python in pythons.items():  # compile each checkout's kernels outside the clock
+            subprocess.run([python, "-m", "hom.sweep", "--preset", "tiny", "--out", f"{tmp}/warm-{len(label)}.nc",
+                            "--quiet"], cwd=_checkout(python), check=True, capture_output=True)
         for k in range(rounds):
-            t0 = time.perf_counter()
-            subprocess.run([python, "-m", "hom.sweep", "--preset", "paper", "--out", f"{tmp}/paper{k}.nc", "--quiet"],
-                           cwd=checkout, check=True, capture_output=True)
-            out["paper_wall_s"].append(time.perf_counter() - t0)
-        bench = Path(tmp) / "bench.json"
-        subprocess.run([python, "-m", "hom.bench", "--repeats", "5", "--no-reference", "--json", str(bench)],
-                       cwd=checkout, check=True, capture_output=True)
-        out["bench"] = json.loads(bench.read_text())
-        prof = subprocess.run([python, str(PROFILE)], cwd=checkout, check=True, capture_output=True, text=True)
-        out["profile"] = [line for line in prof.stdout.splitlines() if line.startswith(("preset", "|"))]
+            for label, python in pythons.items():
+                out[label]["rounds"].append(_one_round(python, tmp, k))
     return out
+
+
+def _median_range(values) -> str:
+    values = sorted(values)
+    mid = values[len(values) // 2] if len(values) % 2 else 0.5 * (values[len(values) // 2 - 1] + values[len(values) // 2])
+    return f"{mid:.1f} ({values[0]:.1f}–{values[-1]:.1f})"
 
 
 def table() -> str:
     runs = {p.stem: json.loads(p.read_text()) for p in sorted(OUT.glob("*.json"))}
-    lines = ["| measured | commit | `hom sweep --preset paper` wall (s) | `hom bench` trajectories/s (t = 250): "
-             + "default path | terms per step | ns per term |", "|---|---|---|---|---|---|"]
+    lines = ["| measured | commit | rounds | `hom sweep --preset paper` wall (s): median (range) | `hom bench` "
+             "trajectories/s (t = 250): median (range) | terms per step | ns per term (median) |",
+             "|---|---|---|---|---|---|---|"]
     for label, r in runs.items():
-        rows = r["bench"]["rows"]
-        path = "gauss" if "gauss" in rows else "tiered"
-        walls = ", ".join(f"{w:.1f}" for w in r["paper_wall_s"])
-        lines.append(f"| {label} | {r['commit']} | {walls} | {rows[path]['trajectories_per_s_t250']:.1f} ({path}) | "
-                     f"{rows[path]['terms_per_traj_step']:.0f} | {rows[path]['ns_per_term']:.2f} |")
+        rows = [x["bench"]["rows"] for x in r["rounds"]]
+        path = "gauss" if "gauss" in rows[0] else "tiered"
+        speeds = [x[path]["trajectories_per_s_t250"] for x in rows]
+        ns = sorted(x[path]["ns_per_term"] for x in rows)[len(rows) // 2]
+        lines.append(f"| {label} | {r['commit']} | {len(rows)} | {_median_range([x['paper_wall_s'] for x in r['rounds']])} | "
+                     f"{_median_range(speeds)} ({path}) | {rows[0][path]['terms_per_traj_step']:.0f} | {ns:.2f} |")
     lines.append("")
     for label, r in runs.items():
-        lines += [f"Profile, {label} ({r['commit']}): " + r["profile"][0], "", *r["profile"][1:], ""]
+        prof = r["rounds"][len(r["rounds"]) // 2]["profile"]
+        lines += [f"Profile, {label} ({r['commit']}, the middle round): " + prof[0], "", *prof[1:], ""]
     cpus = {r["cpu"] for r in runs.values()}
-    lines.append(f"Measured on: {', '.join(sorted(cpus))}, 2 cores.")
+    lines.append(f"Measured on: {', '.join(sorted(cpus))}, 2 cores, the checkouts interleaved round by round.")
     return "\n".join(lines) + "\n"
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     sub = ap.add_subparsers(dest="what", required=True)
-    run = sub.add_parser("run", help="measure one checkout")
-    run.add_argument("--label", required=True)
-    run.add_argument("--python", default=sys.executable)
-    run.add_argument("--rounds", type=int, default=2)
+    run = sub.add_parser("run", help="measure checkouts, interleaved")
+    run.add_argument("--label", action="append", required=True, metavar="NAME=PYTHON",
+                     help="a checkout's name and its venv's python (NAME alone: this one's)")
+    run.add_argument("--rounds", type=int, default=3)
     sub.add_parser("table", help="write docs/_performance.md")
     args = ap.parse_args()
     if args.what == "run":
         OUT.mkdir(parents=True, exist_ok=True)
-        (OUT / f"{args.label}.json").write_text(json.dumps(measure(args.python, args.rounds), indent=1))
-        print(f"wrote {OUT / (args.label + '.json')}")
+        pythons = dict(item.split("=", 1) if "=" in item else (item, sys.executable) for item in args.label)
+        for label, result in measure(pythons, args.rounds).items():
+            (OUT / f"{label}.json").write_text(json.dumps(result, indent=1))
+            print(f"wrote {OUT / (label + '.json')}")
     else:
         (ROOT / "docs" / "_performance.md").write_text(table())
         print("wrote docs/_performance.md")
