@@ -11,7 +11,7 @@ import json
 import sys
 from pathlib import Path
 
-from hom import animate, bench, sweep
+from hom import __version__, animate, bench, sweep
 from hom.errors import ConfigError, HomError, error_lines
 
 # the dataset commands import the analysis stack (xarray) when they run: `hom sweep` starts
@@ -22,7 +22,7 @@ def _summary(args) -> int:
     from hom.analysis import dip_table
     from hom.summary import summary_text
     from hom.diptable import write_dips
-    from hom.store import open_sweep
+    from hom.store import git_commit, open_sweep
 
     if args.dips:  # checked before any work, as --out is
         if args.dips.suffix not in (".nc", ".csv"):
@@ -32,8 +32,10 @@ def _summary(args) -> int:
     ds = open_sweep(args.dataset)
     print(summary_text(ds))
     if args.dips:
-        write_dips(dip_table(ds), args.dips, attrs={"source": Path(args.dataset).name,
-                                                     "history": f"hom summary {args.dataset} --dips {args.dips}"})
+        write_dips(dip_table(ds), args.dips, attrs={
+            "source": Path(args.dataset).name, "source_git_commit": str(ds.attrs.get("git_commit", "unknown")),
+            "git_commit": git_commit(), "hom_version": __version__,
+            "history": f"hom summary {args.dataset} --dips {args.dips}"})
         print(f"wrote {args.dips}")
     return 0
 
@@ -85,8 +87,6 @@ def _explain(args) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from hom import __version__
-
     ap = sweep.Parser(prog="hom", description=__doc__.splitlines()[0])
     ap.add_argument("--version", action="version", version=f"hom {__version__}")
     sub = ap.add_subparsers(dest="command", required=True, parser_class=sweep.Parser)

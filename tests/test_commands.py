@@ -108,3 +108,14 @@ def test_dry_run_estimates_sweeps_with_an_axis(preset):
     res = _hom("sweep", "--preset", preset, "--dry-run")
     assert res.returncode == 0, res.stderr
     assert "# estimated wall time:" in res.stdout and "probe" in res.stdout
+
+
+def test_dips_table_names_both_commits(tmp_path, tiny_run):
+    import xarray as xr
+
+    out = tmp_path / "dips.nc"
+    res = _hom("summary", str(tiny_run), "--dips", str(out))
+    assert res.returncode == 0, res.stderr
+    with xr.open_dataset(tiny_run) as sweep_ds, xr.open_dataset(out) as dips:
+        assert dips.attrs["source_git_commit"] == sweep_ds.attrs["git_commit"]
+        assert dips.attrs["git_commit"] not in ("", "?") and dips.attrs["hom_version"]
