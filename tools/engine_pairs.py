@@ -17,7 +17,7 @@ from hom.analysis import compare_sweeps, open_sweep, paired_shift
 
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT = ("paper", "splitter", "out_of_phase", "angles", "parameter_space", "distinguishability",
-           "distinguishability_wide", "calibration", "calibration_final", "dip_map")
+           "distinguishability_wide", "calibration", "calibration_final", "parallel", "dip_map")
 
 
 def old_dataset(commit: str, name: str, into: Path) -> Path | None:
