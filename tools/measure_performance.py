@@ -19,6 +19,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "data" / "performance"
 PROFILE = ROOT / "tools" / "profile_sweep.py"
+#: Trajectories per bench batch: hom bench's default, and about a sweep's chunk (30 realisations
+#: x 19 tau x 2 droplets), where the per-launch overhead no longer dominates.
+BENCH_BATCHES = (64, 1024)
 
 
 def _cpu() -> str:
@@ -39,11 +42,14 @@ def _one_round(python: str, tmp: str, k: int) -> dict:
     subprocess.run([python, "-m", "hom.sweep", "--preset", "paper", "--out", f"{tmp}/paper{k}.nc", "--quiet"],
                    cwd=checkout, check=True, capture_output=True)
     wall = time.perf_counter() - t0
-    bench = Path(tmp) / f"bench{k}.json"
-    subprocess.run([python, "-m", "hom.bench", "--repeats", "5", "--no-reference", "--json", str(bench)],
-                   cwd=checkout, check=True, capture_output=True)
+    benches = {}
+    for n in BENCH_BATCHES:
+        path = Path(tmp) / f"bench{k}-{n}.json"
+        subprocess.run([python, "-m", "hom.bench", "--trajectories", str(n), "--repeats", "5", "--brute-steps", "40",
+                        "--no-reference", "--json", str(path)], cwd=checkout, check=True, capture_output=True)
+        benches[str(n)] = json.loads(path.read_text())
     prof = subprocess.run([python, str(PROFILE)], cwd=checkout, check=True, capture_output=True, text=True)
-    return {"paper_wall_s": wall, "bench": json.loads(bench.read_text()),
+    return {"paper_wall_s": wall, "benches": benches,
             "profile": [line for line in prof.stdout.splitlines() if line.startswith(("preset", "|"))]}
 
 
@@ -71,18 +77,40 @@ def _median_range(values) -> str:
     return f"{mid:.1f} ({values[0]:.1f}–{values[-1]:.1f})"
 
 
+def _median(values) -> float:
+    values = sorted(values)
+    n = len(values)
+    return values[n // 2] if n % 2 else 0.5 * (values[n // 2 - 1] + values[n // 2])
+
+
+def _bench_path(rows: dict) -> str:
+    return "gauss" if "gauss" in rows else "tiered"
+
+
 def table() -> str:
     runs = {p.stem: json.loads(p.read_text()) for p in sorted(OUT.glob("*.json"))}
-    lines = ["| measured | commit | rounds | `hom sweep --preset paper` wall (s): median (range) | `hom bench` "
-             "trajectories/s (t = 250): median (range) | terms per step | ns per term (median) |",
-             "|---|---|---|---|---|---|---|"]
+    head = ["measured", "commit", "rounds", "`hom sweep --preset paper` wall (s)"]
+    head += [f"`hom bench` trajectories/s, {n} per batch" for n in BENCH_BATCHES]
+    head += ["terms per step", "ns per term (1024 per batch)"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for label, r in runs.items():
-        rows = [x["bench"]["rows"] for x in r["rounds"]]
-        path = "gauss" if "gauss" in rows[0] else "tiered"
-        speeds = [x[path]["trajectories_per_s_t250"] for x in rows]
-        ns = sorted(x[path]["ns_per_term"] for x in rows)[len(rows) // 2]
-        lines.append(f"| {label} | {r['commit']} | {len(rows)} | {_median_range([x['paper_wall_s'] for x in r['rounds']])} | "
-                     f"{_median_range(speeds)} ({path}) | {rows[0][path]['terms_per_traj_step']:.0f} | {ns:.2f} |")
+        cells = [label, r["commit"], str(len(r["rounds"])), _median_range([x["paper_wall_s"] for x in r["rounds"]])]
+        for n in BENCH_BATCHES:
+            rows = [x["benches"][str(n)]["rows"] for x in r["rounds"]]
+            path = _bench_path(rows[0])
+            cells.append(_median_range([x[path]["trajectories_per_s_t250"] for x in rows]) + f" ({path})")
+        rows = [x["benches"][str(BENCH_BATCHES[-1])]["rows"] for x in r["rounds"]]
+        path = _bench_path(rows[0])
+        cells += [f"{rows[0][path]['terms_per_traj_step']:.0f}", f"{_median([x[path]['ns_per_term'] for x in rows]):.2f}"]
+        lines.append("| " + " | ".join(cells) + " |")
+    if len(runs) == 2:
+        (a, ra), (b, rb) = sorted(runs.items(), key=lambda kv: "gauss" not in kv[0])
+        ratio = [a + " / " + b, "", "", f"{_median([x['paper_wall_s'] for x in rb['rounds']]) / _median([x['paper_wall_s'] for x in ra['rounds']]):.2f}x faster"]
+        for n in BENCH_BATCHES:
+            speed = [_median([x["benches"][str(n)]["rows"][_bench_path(x["benches"][str(n)]["rows"])]["trajectories_per_s_t250"]
+                              for x in rr["rounds"]]) for rr in (ra, rb)]
+            ratio.append(f"{speed[0] / speed[1]:.2f}x")
+        lines.append("| " + " | ".join(ratio + ["", ""]) + " |")
     lines.append("")
     for label, r in runs.items():
         prof = r["rounds"][len(r["rounds"]) // 2]["profile"]
