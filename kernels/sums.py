@@ -249,30 +249,26 @@ def near_pair(stencil: int):
     return pair
 
 
-near_pair1 = near_pair(1)
-near_pair4 = near_pair(4)
+def by_stencil(variant):
+    """A @wp.func on (b, r0, r1, hist, step, q) calling ``variant(1)`` or ``variant(4)`` by the
+    quadrature's stencil (near_pair, far_jacobian): each compiled once, no switch inside their loops."""
+    stepped = variant(1)
+    interpolated = variant(4)
+
+    @wp.func
+    def dispatched(b: int, r0: wp.vec2d, r1: wp.vec2d, hist: wp.array3d(dtype=wp.vec2d), step: int,
+                   q: HistoryQuadrature):
+        if q.stencil == 1:
+            return stepped(b, r0, r1, hist, step, q)
+        return interpolated(b, r0, r1, hist, step, q)
+
+    return dispatched
 
 
-@wp.func
-def history_near_pair(b: int, r0: wp.vec2d, r1: wp.vec2d, hist: wp.array3d(dtype=wp.vec2d), step: int,
-                      q: HistoryQuadrature):
-    """The near nodes' push on the two droplets of a pair (near_pair)."""
-    if q.stencil == 1:
-        return near_pair1(b, r0, r1, hist, step, q)
-    return near_pair4(b, r0, r1, hist, step, q)
-
-
-far_jacobian1 = far_jacobian(1)
-far_jacobian4 = far_jacobian(4)
-
-
-@wp.func
-def history_far_jacobian(b: int, r0: wp.vec2d, r1: wp.vec2d, hist: wp.array3d(dtype=wp.vec2d), step: int,
-                         q: HistoryQuadrature):
-    """The far nodes' push on the two droplets of a pair and its Jacobians (far_jacobian)."""
-    if q.stencil == 1:
-        return far_jacobian1(b, r0, r1, hist, step, q)
-    return far_jacobian4(b, r0, r1, hist, step, q)
+#: The near nodes' push on the two droplets of a pair (near_pair).
+history_near_pair = by_stencil(near_pair)
+#: The far nodes' push on the two droplets of a pair and its Jacobians (far_jacobian).
+history_far_jacobian = by_stencil(far_jacobian)
 
 
 #: Sum of the wave push (force / beta) on a droplet, its near and far parts, and the wave height at a point.
