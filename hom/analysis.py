@@ -183,11 +183,25 @@ def _run_dims(ds: xr.Dataset) -> list[str]:
     return [d for d in ("point", *SCAN_DIMS, "tau", "realisation") if d in ds.outcome.dims]
 
 
+def require_same_runs(a: xr.Dataset, b: xr.Dataset) -> None:
+    """Two datasets compared run by run must have the same shape and the same runs (points, tau)."""
+    dims_a, dims_b = _run_dims(a), _run_dims(b)
+    shape_a = tuple(a.sizes[d] for d in dims_a)
+    shape_b = tuple(b.sizes[d] for d in dims_b)
+    if dims_a != dims_b or shape_a != shape_b:
+        raise DatasetError(f"the datasets have different runs: {dict(zip(dims_a, shape_a))} against "
+                           f"{dict(zip(dims_b, shape_b))}; allowed: two sweeps of the same shape")
+    if not np.allclose(a.tau.values, b.tau.values) or list(a.point_name.values) != list(b.point_name.values):
+        raise DatasetError("the datasets have different points or tau; allowed: two sweeps of the same runs")
+
+
 def compare_sweeps(a: xr.Dataset, b: xr.Dataset) -> dict:
     """Two paired sweeps (same config and seed, e.g. before and after a change) outcome by outcome
     and class by class: runs, outcomes that differ, the largest ``|P_a - P_b|`` and that over its
     binomial error (errors of the two added in quadrature), overall and per point; and each run
-    whose outcome differs (point, tau, realisation, class in a, class in b)."""
+    whose outcome differs (point, tau, realisation, class in a, class in b). Datasets that are not
+    the same runs (require_same_runs) raise DatasetError."""
+    require_same_runs(a, b)
     pa, pb = probabilities(a), probabilities(b)
     dp = np.abs(pa.probability - pb.probability)
     sigma = np.sqrt(pa.error**2 + pb.error**2)

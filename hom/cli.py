@@ -42,14 +42,13 @@ def _summary(args) -> int:
 
 def _compare(args) -> int:
     from hom.analysis import compare_sweeps
-    from hom.commands import compare_table, compare_warnings, require_same_runs
+    from hom.commands import compare_table, compare_warnings
     from hom.store import open_sweep
 
     a, b = open_sweep(args.a), open_sweep(args.b)
-    require_same_runs(a, b)
+    result = compare_sweeps(a, b)  # two datasets that are not the same runs: one line, exit 2
     for line in compare_warnings(a, b):
         sys.stderr.write(f"hom compare: warning: {line}\n")
-    result = compare_sweeps(a, b)
     print(json.dumps(result, indent=1) if args.json else compare_table(result, args.a, args.b))
     return 1 if args.strict and result["outcomes_differ"] else 0
 

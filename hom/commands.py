@@ -7,7 +7,6 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-import numpy as np
 
 from hom.errors import ConfigError, DatasetError
 
@@ -102,16 +101,3 @@ def compare_warnings(a, b) -> list[str]:
         out.append(f"the configs differ (digests {digest[0]} and {digest[1]})")
     return out
 
-
-def require_same_runs(a, b) -> None:
-    """Two datasets compared run by run must have the same shape and the same runs."""
-    from hom.analysis import _run_dims
-
-    dims_a, dims_b = _run_dims(a), _run_dims(b)
-    shape_a = tuple(a.sizes[d] for d in dims_a)
-    shape_b = tuple(b.sizes[d] for d in dims_b)
-    if dims_a != dims_b or shape_a != shape_b:
-        raise DatasetError(f"the datasets have different runs: {dict(zip(dims_a, shape_a))} against "
-                           f"{dict(zip(dims_b, shape_b))}; allowed: two sweeps of the same shape")
-    if not np.allclose(a.tau.values, b.tau.values) or list(a.point_name.values) != list(b.point_name.values):
-        raise DatasetError("the datasets have different points or tau; allowed: two sweeps of the same runs")
