@@ -61,15 +61,19 @@ def _check_value(where: str, key: Key, value):
         raise ConfigError(f"{where} must be {kind}, got {value!r}; allowed {key.allowed}")
     if key.choices is not None and value not in key.choices:
         raise ConfigError(f"{where} = {value!r} is not allowed; allowed: {key.allowed}")
-    if key.lo is not None:
-        v = float(value)
-        closed_lo = key.kind is int or key.allowed.startswith("[")
-        closed_hi = key.kind is int or key.allowed.endswith("]")
-        lo_ok = v >= key.lo if closed_lo else v > key.lo
-        hi_ok = v <= key.hi if closed_hi else v < key.hi
-        if not (math.isfinite(v) and lo_ok and hi_ok):
-            raise ConfigError(f"{where} = {value!r} is out of range; allowed {key.allowed}")
+    if key.lo is not None and not _in_range(key, float(value)):
+        raise ConfigError(f"{where} = {value!r} is out of range; allowed {key.allowed}")
     return float(value) if key.kind == _NUM else value
+
+
+def _in_range(key: Key, v: float) -> bool:
+    """v lies in key's range [lo, hi], each end open or closed as ``key.allowed`` writes it
+    (integers: both closed)."""
+    closed_lo = key.kind is int or key.allowed.startswith("[")
+    closed_hi = key.kind is int or key.allowed.endswith("]")
+    lo_ok = v >= key.lo if closed_lo else v > key.lo
+    hi_ok = v <= key.hi if closed_hi else v < key.hi
+    return math.isfinite(v) and lo_ok and hi_ok
 
 
 def _merge_section(name: str, given: dict, errors: list | None = None) -> dict:
@@ -155,9 +159,7 @@ def _require_derived(where: str, key: str, size, point) -> None:
     for name in DERIVED:
         k = POINT[name]
         v = float(values[name])
-        lo_ok = v >= k.lo if k.allowed.startswith("[") else v > k.lo
-        hi_ok = v <= k.hi if k.allowed.endswith("]") else v < k.hi
-        if not (math.isfinite(v) and lo_ok and hi_ok):
+        if not _in_range(k, v):
             raise ConfigError(f"{where}: {key} = {size!r} gives {name} = {v:.4g}, out of the model's range; allowed "
                               f"{name} {k.allowed.split(', or')[0]}")
 
