@@ -12,8 +12,6 @@ from __future__ import annotations
 
 import time
 
-import numpy as np
-
 from hom.config import SweepConfig
 from hom.device import default_threads
 
