@@ -80,40 +80,60 @@ def height_factor(rho: wp.vec4d, rho2: wp.vec4d, a: wp.vec4d, q: HistoryQuadratu
 
 
 @wp.func
-def stencil_point(hist: wp.array3d(dtype=wp.vec2d), b: int, j: int, slot: int, c0: wp.float64, c1: wp.float64,
-                  c2: wp.float64, c3: wp.float64) -> wp.vec2d:
+def stencil_point(ring: wp.array(dtype=wp.vec2d), slot: int, c0: wp.float64, c1: wp.float64, c2: wp.float64,
+                  c3: wp.float64) -> wp.vec2d:
     """c0 p(slot) + c1 p(slot - 1) + c2 p(slot - 2) + c3 p(slot - 3): a node's position from the
-    four stored steps of its stencil, slot being the slot of its first lag (a negative slot
-    counts from the end of the ring: Warp's array indexing)."""
-    return (c0 * hist[b, j, slot] + c1 * hist[b, j, slot - 1]) + (c2 * hist[b, j, slot - 2] + c3 * hist[b, j, slot - 3])
+    four stored steps of its stencil in one droplet's ring, slot being the slot of its first lag
+    (a negative slot counts from the end of the ring: Warp's array indexing)."""
+    return (c0 * ring[slot] + c1 * ring[slot - 1]) + (c2 * ring[slot - 2] + c3 * ring[slot - 3])
 
 
-def separations(stencil: int):
-    """A @wp.func: r - (droplet j's positions at the four nodes of block g), rows x and y, for
-    node tables of ``stencil`` 1 (each node a stored step) or 4 (interpolated). Slot now - base
-    is the slot of the node's first lag (step - base)."""
+def node_positions(stencil: int):
+    """A @wp.func: droplet j's positions at the four nodes of block g (rows x and y), for node
+    tables of ``stencil`` 1 (each node a stored step) or 4 (interpolated). Slot now - base is
+    the slot of the node's first lag (step - base)."""
 
     @wp.func
-    def separated(r: wp.vec2d, hist: wp.array3d(dtype=wp.vec2d), b: int, j: int, now: int, g: int,
-                  q: HistoryQuadrature) -> mat24d:
+    def positions(hist: wp.array3d(dtype=wp.vec2d), b: int, j: int, now: int, g: int, q: HistoryQuadrature) -> mat24d:
         slots = wp.vec4i(now) - q.base[g]
+        # droplet j's ring as a view: each read then indexes (and folds) one axis, not three
+        ring = hist[b, j]
         if wp.static(stencil == 1):
-            p0 = hist[b, j, slots[0]]
-            p1 = hist[b, j, slots[1]]
-            p2 = hist[b, j, slots[2]]
-            p3 = hist[b, j, slots[3]]
+            p0 = ring[slots[0]]
+            p1 = ring[slots[1]]
+            p2 = ring[slots[2]]
+            p3 = ring[slots[3]]
         else:
             k = g * 4
             c0 = q.coef[k]
             c1 = q.coef[k + 1]
             c2 = q.coef[k + 2]
             c3 = q.coef[k + 3]
-            p0 = stencil_point(hist, b, j, slots[0], c0[0], c1[0], c2[0], c3[0])
-            p1 = stencil_point(hist, b, j, slots[1], c0[1], c1[1], c2[1], c3[1])
-            p2 = stencil_point(hist, b, j, slots[2], c0[2], c1[2], c2[2], c3[2])
-            p3 = stencil_point(hist, b, j, slots[3], c0[3], c1[3], c2[3], c3[3])
-        return mat24d(r[0] - p0[0], r[0] - p1[0], r[0] - p2[0], r[0] - p3[0],
-                      r[1] - p0[1], r[1] - p1[1], r[1] - p2[1], r[1] - p3[1])
+            p0 = stencil_point(ring, slots[0], c0[0], c1[0], c2[0], c3[0])
+            p1 = stencil_point(ring, slots[1], c0[1], c1[1], c2[1], c3[1])
+            p2 = stencil_point(ring, slots[2], c0[2], c1[2], c2[2], c3[2])
+            p3 = stencil_point(ring, slots[3], c0[3], c1[3], c2[3], c3[3])
+        return mat24d(p0[0], p1[0], p2[0], p3[0], p0[1], p1[1], p2[1], p3[1])
+
+    return positions
+
+
+@wp.func
+def offsets4(r: wp.vec2d, p: mat24d) -> mat24d:
+    """r - p lane by lane (rows x and y)."""
+    return mat24d(r[0] - p[0, 0], r[0] - p[0, 1], r[0] - p[0, 2], r[0] - p[0, 3],
+                  r[1] - p[1, 0], r[1] - p[1, 1], r[1] - p[1, 2], r[1] - p[1, 3])
+
+
+def separations(stencil: int):
+    """A @wp.func: r - (droplet j's positions at the four nodes of block g), rows x and y
+    (node_positions)."""
+    positions = node_positions(stencil)
+
+    @wp.func
+    def separated(r: wp.vec2d, hist: wp.array3d(dtype=wp.vec2d), b: int, j: int, now: int, g: int,
+                  q: HistoryQuadrature) -> mat24d:
+        return offsets4(r, positions(hist, b, j, now, g, q))
 
     return separated
 

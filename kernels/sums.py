@@ -8,8 +8,8 @@ import warp as wp
 
 from hom.kernels.lanes import bessel_pair4, exp_neg4, mat24d, sqrt4
 from hom.kernels.quadrature import (ALL, FAR, NEAR, HistoryQuadrature, all_damped, block_range, height_factor,
-                                    lane_sum, lanes_total, push_factor, separations, separations1, separations4,
-                                    source_sign, squares4)
+                                    lane_sum, lanes_total, node_positions, offsets4, push_factor, separations1,
+                                    separations4, source_sign, squares4)
 
 def history_sum(factor, *, gradient: bool = True, root=sqrt4, part: int = ALL):
     """A @wp.func summing, over every droplet's past, ``factor(rho, rho2, a, q)`` (push_factor or
@@ -108,24 +108,6 @@ def history_sum(factor, *, gradient: bool = True, root=sqrt4, part: int = ALL):
     return summed
 
 
-def source_positions(stencil: int):
-    """A @wp.func: droplet j's positions at the four nodes of block g (rows x and y)."""
-    separated = separations(stencil)
-
-    @wp.func
-    def positions(hist: wp.array3d(dtype=wp.vec2d), b: int, j: int, now: int, g: int, q: HistoryQuadrature) -> mat24d:
-        return -separated(wp.vec2d(wp.float64(0.0), wp.float64(0.0)), hist, b, j, now, g, q)
-
-    return positions
-
-
-@wp.func
-def offsets4(r: wp.vec2d, p: mat24d) -> mat24d:
-    """r - p lane by lane (rows x and y)."""
-    return mat24d(r[0] - p[0, 0], r[0] - p[0, 1], r[0] - p[0, 2], r[0] - p[0, 3],
-                  r[1] - p[1, 0], r[1] - p[1, 1], r[1] - p[1, 2], r[1] - p[1, 3])
-
-
 @wp.func
 def curve1(j0: wp.float64, j1x: wp.float64, x2: wp.float64) -> wp.float64:
     """(J0 - 2 J1x) / x^2 for one lane: its series below x^2 = 1/100 (curvature4)."""
@@ -176,7 +158,7 @@ def far_jacobian(stencil: int):
     pass over the nodes: each source's node positions are interpolated once and serve both
     receivers; each receiver keeps five lane sums (x, y and the Jacobian's xx, xy, yy), its
     sources' terms entering with their coupling, so the sums stay in registers."""
-    positions = source_positions(stencil)
+    positions = node_positions(stencil)
 
     @wp.func
     def pair(b: int, r0: wp.vec2d, r1: wp.vec2d, hist: wp.array3d(dtype=wp.vec2d), step: int, q: HistoryQuadrature):
@@ -220,7 +202,7 @@ def near_pair(stencil: int):
     """A @wp.func: the near nodes' push on droplets 0 and 1 of a pair at r0, r1 at absolute
     step ``step``: (push0, push1), each source's node positions interpolated once for both, its
     terms entering each receiver's lane sums with their coupling."""
-    positions = source_positions(stencil)
+    positions = node_positions(stencil)
 
     @wp.func
     def term(r: wp.vec2d, p: mat24d, a: wp.vec4d, w: wp.vec4d, q: HistoryQuadrature) -> mat24d:
