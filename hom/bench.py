@@ -25,7 +25,7 @@ import numpy as np
 
 from hom.cf import LAMBDA_F
 from hom.device import default_threads, init_warp
-from hom.engine import Ensemble, Numerics
+from hom.engine import RING_LAYOUTS, Ensemble, Numerics
 from hom.errors import HomError
 from hom.launch import hom_launch
 from hom.paper import PAPER_POINTS
@@ -85,7 +85,8 @@ def _launch(n_traj: int):
     return p, pos * 0.15, vel
 
 
-def time_engine(p, pos, vel, numerics: Numerics, *, steps: int, threads: int, device: str, repeats: int):
+def time_engine(p, pos, vel, numerics: Numerics, *, steps: int, threads: int, device: str, repeats: int,
+                ring_layout: str = "auto"):
     """Median wall time of ``steps`` steps of every shard in parallel (the ensembles are built
     and their straight pasts filled before the clock starts: in a run that is a one-off), the
     share of it inside the step kernel, and the terms per step and trajectory."""
@@ -99,7 +100,7 @@ def time_engine(p, pos, vel, numerics: Numerics, *, steps: int, threads: int, de
     ens_list = None
     with ThreadPoolExecutor(max_workers=threads) as pool:
         for _ in range(repeats + 1):  # the first repeat warms caches and is dropped
-            ens_list = [Ensemble(p, pos[a:b], vel[a:b], numerics=numerics, device=device)
+            ens_list = [Ensemble(p, pos[a:b], vel[a:b], numerics=numerics, device=device, ring_layout=ring_layout)
                         for a, b in zip(bounds[:-1], bounds[1:])]
             wp.synchronize_device(device)
             k_times = []
@@ -218,6 +219,9 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
                     help="memory window of the history sum [T_F M_e]")
     ap.add_argument("--tol", type=float, default=Numerics().tol,
                     help="tolerance of the history rules")
+    ap.add_argument("--ring-layout", choices=RING_LAYOUTS, default="auto",
+                    help="the history ring's memory layout (auto: by device; trajectory: one trajectory's lags "
+                         "contiguous; slot: trajectory fastest, coalesced on a GPU)")
     ap.add_argument("--no-reference", action="store_true", help="skip the plain-numpy reference")
     ap.add_argument("--scaling", action="store_true",
                     help="also time 100, 1000 and 10000 trajectories per batch (cost per trajectory)")
@@ -252,19 +256,21 @@ def run(args: argparse.Namespace) -> int:
     p, pos, vel = _launch(args.trajectories)
     t_end = 250.0
     results = {"device": args.device, "threads": threads, "trajectories": args.trajectories,
+               "ring_layout": args.ring_layout,
                "dt": args.dt, "history": args.history, "params": p.as_dict()}
     peak, cpu = cpu_peak_flops(threads)
     results["cpu"] = cpu
     print(f"hom.bench: the bench's pinned point-C-like droplet (d_hat {BENCH_D_HAT}, a_A sqrt 2: kappa={p.kappa:.3f}, "
           f"beta={p.beta:.3f}, alpha_hat={p.alpha_hat:.4f}; a sweep's point C is d_hat 0.126, a_A 1.7), "
           f"{args.trajectories} trajectories, dt={args.dt:g}, history={args.history:g}, "
-          f"device={args.device}, threads={threads}")
+          f"device={args.device}, threads={threads}, ring layout {args.ring_layout}")
     rows = {}
     for label, tiers, bessel in (("brute", "brute", "exact"), ("tiers", "auto", "table"), ("gauss", "gauss", "table")):
         num = dataclasses.replace(numerics, tiers=tiers, bessel=bessel)
         steps = args.brute_steps if label == "brute" else args.steps
         wall, share, terms, plan = time_engine(p, pos, vel, num, steps=steps, threads=threads,
-                                               device=args.device, repeats=args.repeats)
+                                               device=args.device, repeats=args.repeats,
+                                               ring_layout=args.ring_layout)
         per_traj_step = wall / (steps * args.trajectories)
         traj_per_s = 1.0 / (per_traj_step * t_end / args.dt)
         terms_per_s = terms / per_traj_step

@@ -20,7 +20,8 @@ from hom.params import ModelParams
 from hom.history import quadrature_struct
 
 
-__all__ = ["Ensemble", "Numerics", "quadrature_struct", "noise_onset_step", "ENCOUNTER_DISTANCE"]
+__all__ = ["Ensemble", "Numerics", "quadrature_struct", "noise_onset_step", "history_ring", "ENCOUNTER_DISTANCE",
+           "RING_LAYOUTS"]
 
 #: [1/k_F] "encounter": noise starts the step after the droplets first come within this
 #: distance, the classifier's UNBOUND_SEPARATION (30, 4.8 lambda_F): every bound state lies
@@ -29,6 +30,23 @@ __all__ = ["Ensemble", "Numerics", "quadrature_struct", "noise_onset_step", "ENC
 ENCOUNTER_DISTANCE = UNBOUND_SEPARATION
 #: Noise onset step standing for "not yet" (an encounter still to come).
 _NEVER = 2**31 - 1
+#: How the history ring lies in memory: "auto" (by device), "trajectory" (one trajectory's lags
+#: contiguous: a CPU thread walks its own ring) or "slot" (trajectory fastest: the threads of a
+#: GPU warp, one trajectory each, read neighbouring addresses at every lag).
+RING_LAYOUTS = ("auto", "trajectory", "slot")
+
+
+def history_ring(n_traj: int, n_drop: int, cap: int, device: str, layout: str = "auto"):
+    """The zeroed history ring hist[trajectory, droplet, slot] of vec2d in ``layout``
+    (RING_LAYOUTS; "auto": "trajectory" on the CPU, "slot" on a GPU). The kernels index it
+    through its strides, so either layout gives the same numbers bit for bit."""
+    if layout not in RING_LAYOUTS:
+        raise ParameterError(f"ring_layout = {layout!r} is not allowed; allowed: {', '.join(RING_LAYOUTS)}")
+    if layout == "auto":
+        layout = "trajectory" if wp.get_device(device).is_cpu else "slot"
+    if layout == "trajectory":
+        return wp.zeros((n_traj, n_drop, cap), dtype=wp.vec2d, device=device)
+    return wp.zeros((n_drop, cap, n_traj), dtype=wp.vec2d, device=device).transpose((2, 0, 1))
 
 
 def noise_onset_step(noise_start, dt: float, step0: int, n_drop: int) -> tuple[int, float]:
@@ -73,6 +91,8 @@ class Ensemble:
             droplets first come within ENCOUNTER_DISTANCE of each other; pairs only) or a time
             [T_F M_e]. Before it the runs are noise-free; after it each step's draws are those
             of the same step with noise from the launch.
+        ring_layout: how the history ring lies in memory (RING_LAYOUTS, :func:`history_ring`;
+            the numbers are the same in each).
 
     Step with :meth:`advance`; read with :meth:`state`, :meth:`force` and :meth:`wavefield`.
     """
@@ -91,6 +111,7 @@ class Ensemble:
         noise=0.0,
         noise_key: np.ndarray | None = None,
         noise_start="launch",
+        ring_layout: str = "auto",
     ):
         init_warp(device)
         positions = np.ascontiguousarray(positions, dtype=np.float64)
@@ -114,7 +135,7 @@ class Ensemble:
         dev = device
         self.pos = wp.array(positions, dtype=wp.vec2d, device=dev)
         self.vel = wp.array(velocities, dtype=wp.vec2d, device=dev)
-        self.hist = wp.zeros((n_traj, n_drop, cap), dtype=wp.vec2d, device=dev)
+        self.hist = history_ring(n_traj, n_drop, cap, dev, ring_layout)
         self.force0 = wp.zeros((n_traj, n_drop), dtype=wp.vec2d, device=dev)
         self.pos_pred = wp.zeros_like(self.force0)
         self.vel_pred = wp.zeros_like(self.force0)

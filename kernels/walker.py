@@ -4,7 +4,9 @@ Conventions: float64 throughout; lengths in 1/k_F, time in T_F * M_e.
 One thread owns one trajectory and steps all of its droplets, so a launch advances a whole batch
 and trajectories never share memory (results do not depend on how a batch is split).
 
-History layout: ``hist[b, j, s % cap]`` is droplet j's position at absolute step s. A sum at
+History layout: ``hist[b, j, s % cap]`` is droplet j's position at absolute step s, read through
+the array's strides, so it may lie in memory either way (hom.engine.history_ring: one
+trajectory's lags contiguous on the CPU, trajectory fastest on a GPU). A sum at
 step n reads lags 1 ... cap - 1 (steps n-1 ... n-cap+1) and, as its lag 0, slot n % cap, which
 is beyond every lag and takes the positions the sum evaluates at: advance_heun writes the
 positions there before the predictor and the predicted ones into slot (n+1) % cap before the

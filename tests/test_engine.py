@@ -93,6 +93,32 @@ def test_thread_count_invariance_is_bitwise(point_c):
             assert np.array_equal(runs[0][name].values, other[name].values)
 
 
+def test_slot_major_ring_gives_the_same_numbers_bitwise(point_c):
+    """The GPU's ring layout (trajectory fastest), run on the CPU: the kernels read the ring
+    through its strides, so stepping with the splitter and noise, the force, the shared
+    predictor's force and the wave height are the same bit for bit."""
+    from hom.engine import Ensemble
+
+    p = point_c
+    pos, vel = hom_launch(1.0, p.speed, d_hat=0.13, seed=5, realisations=np.arange(6))
+    pos = pos * 0.2
+    flips = np.array([[1, 0], [0, 1], [1, 1], [0, 0], [1, 0], [0, 1]])
+    runs = {}
+    for layout in ("trajectory", "slot"):
+        ens = Ensemble(p, pos, vel, split_flip=flips, split_halfwidth=0.5, noise=1e-3,
+                       noise_key=np.arange(6) + 11, ring_layout=layout)
+        ens.advance(150)
+        ens.advance(37)
+        assert ens.hist.is_contiguous == (layout == "trajectory")
+        runs[layout] = (*ens.state(), ens.force(), ens.predictor_force(),
+                        ens.wavefield(np.linspace(-8, 8, 5), np.linspace(-4, 4, 3), trajectory=2))
+    for a, b in zip(runs["trajectory"], runs["slot"]):
+        assert np.array_equal(a, b)
+    assert np.ptp(runs["slot"][0][:, :, 0]) > 1.0  # the runs moved
+    with pytest.raises(ParameterError, match="ring_layout"):
+        Ensemble(p, pos, vel, ring_layout="diagonal")
+
+
 def test_any_number_of_droplets(point_c):
     p = point_c
     pos = np.array([[[0.0, 0.0], [6.0, 0.0], [3.0, 5.0]]])

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The GPU check: hom's kernels on a CUDA machine that reaches no package index. `hom bench` at
-# dt 1/16 and 1/64 and the paper preset on cuda:0, and the paper preset's outcomes against
-# data/paper.nc (made on the CPU).
+# dt 1/16 (in the GPU's ring layout and in the CPU's) and 1/64 and the paper preset on cuda:0,
+# and the paper preset's outcomes against data/paper.nc (made on the CPU).
 #
 #   where pip works:     bash tools/gpu_check.sh pack [BUNDLE]     # wheels for the GPU machine's Python
 #   on the GPU machine:  bash tools/gpu_check.sh run [BUNDLE]      # from a checkout of the same commit
@@ -60,6 +60,9 @@ sys.exit(0 if hom.__file__.startswith(sys.argv[1]) else 'gpu_check: hom is not t
     command -v nvidia-smi > /dev/null && nvidia-smi --query-gpu=name,clocks.sm,clocks.max.sm --format=csv || true
     limited "${BENCH_S:-120}" "bench dt 1/16" "${py[@]}" -m hom bench --device "$DEVICE" --trajectories "$bench_n" \
         --no-reference --repeats 3 --json "$OUT/bench_dt16.json" ${BENCH_ARGS:-}
+    limited "${BENCH_S:-120}" "bench dt 1/16, CPU ring layout" "${py[@]}" -m hom bench --device "$DEVICE" \
+        --trajectories "$bench_n" --no-reference --repeats 3 --ring-layout trajectory \
+        --json "$OUT/bench_dt16_trajectory_layout.json" ${BENCH_ARGS:-}
     limited "${BENCH_S:-120}" "bench dt 1/64" "${py[@]}" -m hom bench --device "$DEVICE" --trajectories "$bench_n" \
         --no-reference --repeats 3 --dt 0.015625 --json "$OUT/bench_dt64.json" ${BENCH_ARGS:-}
     limited "${SWEEP_S:-240}" "sweep $preset" "${py[@]}" -m hom sweep --preset "$preset" --device "$DEVICE" \
