@@ -4,12 +4,15 @@ checkout or another commit's (its interpreter), interleaved so a slow spell of t
 both; and the markdown tables of docs/performance.md from what was measured.
 
     python tools/measure_performance.py run --label NAME=PYTHON [--label NAME=PYTHON ...] [--rounds 3]
+    python tools/measure_performance.py dip-map    # the whole dip map, alone, against data/dip_map.nc
     python tools/measure_performance.py table      # docs/_performance.md from data/performance/*.json
 """
 
 import argparse
 import json
+import os
 import platform
+import resource
 import subprocess
 import sys
 import tempfile
@@ -18,6 +21,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "data" / "performance"
+#: The whole-map measurement (``dip-map``), beside the checkouts' rounds.
+DIP_MAP = OUT / "dip_map_whole.json"
 PROFILE = ROOT / "tools" / "profile_sweep.py"
 #: Trajectories per bench batch: hom bench's default, and about a sweep's chunk (30 realisations
 #: x 19 tau x 2 droplets), where the per-launch overhead no longer dominates.
@@ -87,8 +92,47 @@ def _bench_path(rows: dict) -> str:
     return "gauss" if "gauss" in rows else "tiered"
 
 
+def measure_dip_map(python: str) -> dict:
+    """The whole dip map swept alone by a checkout (its wall, CPU time and peak memory), and
+    whether every data variable is the same bit for bit as the shipped data/dip_map.nc's."""
+    import numpy as np
+    import xarray as xr
+
+    checkout = _checkout(python)
+    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=checkout, capture_output=True, text=True)
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "dip_map.nc"
+        t0 = time.perf_counter()
+        subprocess.run([python, "-m", "hom.sweep", "--preset", "dip_map", "--out", str(out), "--quiet"],
+                       cwd=checkout, check=True)
+        wall = time.perf_counter() - t0
+        usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+        with xr.open_dataset(ROOT / "data" / "dip_map.nc") as shipped, xr.open_dataset(out) as new:
+            differ = [v for v in shipped.data_vars if not np.array_equal(shipped[v].values, new[v].values,
+                                                                         equal_nan=shipped[v].dtype.kind == "f")]
+            n = int(np.prod([shipped.sizes[d] for d in ("point", "tau", "realisation")]))
+            made_by = shipped.attrs.get("git_commit", "")[:7]
+            n_vars = len(shipped.data_vars)
+    return {"commit": commit.stdout.strip(), "cpu": _cpu(), "cores": os.cpu_count(),
+            "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()), "trajectories": n, "wall_s": round(wall, 2),
+            "user_s": round(usage.ru_utime, 2), "max_rss_kB": usage.ru_maxrss, "trajectories_per_s": round(n / wall, 1),
+            "shipped_made_by": made_by, "data_variables": n_vars, "differing_variables": differ}
+
+
+def dip_map_line() -> list[str]:
+    if not DIP_MAP.exists():
+        return []
+    d = json.loads(DIP_MAP.read_text())
+    same = ("every one of its " + str(d["data_variables"]) + " data variables the same bit for bit as"
+            if not d["differing_variables"] else "differing in " + ", ".join(d["differing_variables"]) + " from")
+    return [f"The whole dip map (`dip-map`, {d['commit']}, {d['date'][:10]}, alone): {d['trajectories']:,} trajectories "
+            f"in {d['wall_s']:.0f} s ({d['wall_s'] / 60:.1f} min, {d['trajectories_per_s']:.1f} trajectories/s, "
+            f"{d['user_s']:.0f} s CPU, {d['max_rss_kB'] / 1024:.0f} MB), {same} the shipped data/dip_map.nc "
+            f"(made by {d['shipped_made_by']}).", ""]
+
+
 def table() -> str:
-    runs = {p.stem: json.loads(p.read_text()) for p in sorted(OUT.glob("*.json"))}
+    runs = {p.stem: json.loads(p.read_text()) for p in sorted(OUT.glob("*.json")) if p != DIP_MAP}
     head = ["measured", "commit", "rounds", "`hom sweep --preset paper` wall (s)"]
     head += [f"`hom bench` trajectories/s, {n} per batch" for n in BENCH_BATCHES]
     head += ["terms per step", "ns per term (1024 per batch)"]
@@ -115,6 +159,7 @@ def table() -> str:
     for label, r in runs.items():
         prof = r["rounds"][len(r["rounds"]) // 2]["profile"]
         lines += [f"Profile, {label} ({r['commit']}, the middle round): " + prof[0], "", *prof[1:], ""]
+    lines += dip_map_line()
     cpus = {r["cpu"] for r in runs.values()}
     lines.append(f"Measured on: {', '.join(sorted(cpus))}, 2 cores, the checkouts interleaved round by round.")
     return "\n".join(lines) + "\n"
@@ -127,6 +172,8 @@ def main():
     run.add_argument("--label", action="append", required=True, metavar="NAME=PYTHON",
                      help="a checkout's name and its venv's python (NAME alone: this one's)")
     run.add_argument("--rounds", type=int, default=3)
+    dip = sub.add_parser("dip-map", help="time the whole dip map alone and compare it with data/dip_map.nc")
+    dip.add_argument("--python", default=sys.executable, help="the checkout's venv python (default: this one)")
     sub.add_parser("table", help="write docs/_performance.md")
     args = ap.parse_args()
     if args.what == "run":
@@ -135,6 +182,10 @@ def main():
         for label, result in measure(pythons, args.rounds).items():
             (OUT / f"{label}.json").write_text(json.dumps(result, indent=1))
             print(f"wrote {OUT / (label + '.json')}")
+    elif args.what == "dip-map":
+        OUT.mkdir(parents=True, exist_ok=True)
+        DIP_MAP.write_text(json.dumps(measure_dip_map(args.python), indent=1))
+        print(f"wrote {DIP_MAP}")
     else:
         (ROOT / "docs" / "_performance.md").write_text(table())
         print("wrote docs/_performance.md")
