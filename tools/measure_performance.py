@@ -13,6 +13,7 @@ import json
 import os
 import platform
 import resource
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -40,6 +41,11 @@ def _checkout(python: str) -> Path:
     return Path(python).absolute().parents[2]  # the venv's checkout (not where its interpreter links to)
 
 
+def _commit(checkout: Path) -> str:
+    return subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=checkout, capture_output=True,
+                          text=True).stdout.strip()
+
+
 def _one_round(python: str, tmp: str, k: int) -> dict:
     """One timed paper sweep, one bench and one profile of a checkout."""
     checkout = _checkout(python)
@@ -63,8 +69,7 @@ def measure(pythons: dict, rounds: int) -> dict:
     out = {}
     for label, python in pythons.items():
         checkout = _checkout(python)
-        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=checkout, capture_output=True, text=True)
-        out[label] = {"python": python, "checkout": str(checkout), "cpu": _cpu(), "commit": commit.stdout.strip(),
+        out[label] = {"python": python, "checkout": str(checkout), "cpu": _cpu(), "commit": _commit(checkout),
                       "rounds": []}
     with tempfile.TemporaryDirectory() as tmp:
         for label, python in pythons.items():  # compile each checkout's kernels outside the clock
@@ -77,15 +82,7 @@ def measure(pythons: dict, rounds: int) -> dict:
 
 
 def _median_range(values) -> str:
-    values = sorted(values)
-    mid = values[len(values) // 2] if len(values) % 2 else 0.5 * (values[len(values) // 2 - 1] + values[len(values) // 2])
-    return f"{mid:.1f} ({values[0]:.1f}–{values[-1]:.1f})"
-
-
-def _median(values) -> float:
-    values = sorted(values)
-    n = len(values)
-    return values[n // 2] if n % 2 else 0.5 * (values[n // 2 - 1] + values[n // 2])
+    return f"{statistics.median(values):.1f} ({min(values):.1f}–{max(values):.1f})"
 
 
 def _bench_path(rows: dict) -> str:
@@ -99,7 +96,7 @@ def measure_dip_map(python: str) -> dict:
     import xarray as xr
 
     checkout = _checkout(python)
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=checkout, capture_output=True, text=True)
+    commit = _commit(checkout)
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "dip_map.nc"
         t0 = time.perf_counter()
@@ -113,7 +110,7 @@ def measure_dip_map(python: str) -> dict:
             n = int(np.prod([shipped.sizes[d] for d in ("point", "tau", "realisation")]))
             made_by = shipped.attrs.get("git_commit", "")[:7]
             n_vars = len(shipped.data_vars)
-    return {"commit": commit.stdout.strip(), "cpu": _cpu(), "cores": os.cpu_count(),
+    return {"commit": commit, "cpu": _cpu(), "cores": os.cpu_count(),
             "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()), "trajectories": n, "wall_s": round(wall, 2),
             "user_s": round(usage.ru_utime, 2), "max_rss_kB": usage.ru_maxrss, "trajectories_per_s": round(n / wall, 1),
             "shipped_made_by": made_by, "data_variables": n_vars, "differing_variables": differ}
@@ -145,13 +142,13 @@ def table() -> str:
             cells.append(_median_range([x[path]["trajectories_per_s_t250"] for x in rows]) + f" ({path})")
         rows = [x["benches"][str(BENCH_BATCHES[-1])]["rows"] for x in r["rounds"]]
         path = _bench_path(rows[0])
-        cells += [f"{rows[0][path]['terms_per_traj_step']:.0f}", f"{_median([x[path]['ns_per_term'] for x in rows]):.2f}"]
+        cells += [f"{rows[0][path]['terms_per_traj_step']:.0f}", f"{statistics.median([x[path]['ns_per_term'] for x in rows]):.2f}"]
         lines.append("| " + " | ".join(cells) + " |")
     if len(runs) == 2:
         (a, ra), (b, rb) = sorted(runs.items(), key=lambda kv: "gauss" not in kv[0])
-        ratio = [a + " / " + b, "", "", f"{_median([x['paper_wall_s'] for x in rb['rounds']]) / _median([x['paper_wall_s'] for x in ra['rounds']]):.2f}x faster"]
+        ratio = [a + " / " + b, "", "", f"{statistics.median([x['paper_wall_s'] for x in rb['rounds']]) / statistics.median([x['paper_wall_s'] for x in ra['rounds']]):.2f}x faster"]
         for n in BENCH_BATCHES:
-            speed = [_median([x["benches"][str(n)]["rows"][_bench_path(x["benches"][str(n)]["rows"])]["trajectories_per_s_t250"]
+            speed = [statistics.median([x["benches"][str(n)]["rows"][_bench_path(x["benches"][str(n)]["rows"])]["trajectories_per_s_t250"]
                               for x in rr["rounds"]]) for rr in (ra, rb)]
             ratio.append(f"{speed[0] / speed[1]:.2f}x")
         lines.append("| " + " | ".join(ratio + ["", ""]) + " |")
