@@ -1,0 +1,132 @@
+"""Where the step kernel's own time goes, function by function: what `hom bench` times on its
+default path (the Gauss rule with the shared predictor, the pinned droplet, its trajectories and
+steps from a fresh launch, repeated; one thread) under Linux `perf record`,
+each sample inside the compiled walker module attributed to the function that holds it (the
+module's object file, read with `nm`), and the functions grouped by the part of a step they do.
+
+    python tools/kernel_profile.py [--repeats 10] [--out docs/_kernel_profile.md]
+
+Needs `perf` (with user-space sampling allowed: kernel.perf_event_paranoid <= 2) and binutils'
+`nm` on the PATH; CPU only. Warp's JIT hides the compiled functions from perf, so the tool maps
+the samples itself: the address of the step kernel's entry point (Warp's symbol lookup) less its
+offset in the object file gives where the file's code lies.
+"""
+
+import argparse
+import bisect
+import dataclasses
+import json
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+#: (part of a step, what the compiled function's name contains), first match counts.
+GROUPS = (("far nodes: push and Jacobian (far_jacobian)", "far_jacobian"),
+          ("near nodes, both stages (near_pair)", "near_pair"),
+          ("full sums, guard fall-backs (history_sum)", "history_sum"),
+          ("the step around them (advance_heun)", "advance_heun"))
+
+
+def child(repeats: int, info: Path) -> None:
+    """The profiled run: the bench's ensemble built and stepped ``repeats`` times; then where the code is."""
+    import ctypes
+
+    from hom.bench import _launch
+    from hom.device import init_warp
+    from hom.engine import Ensemble
+    from hom.kernels import walker
+    from hom.numerics import Numerics
+
+    bench = bench_defaults()
+    init_warp("cpu")
+    p, pos, vel = _launch(bench.trajectories)
+    numerics = dataclasses.replace(Numerics(), tiers="gauss", bessel="table")
+    for _ in range(repeats):
+        Ensemble(p, pos, vel, numerics=numerics, device="cpu").advance(bench.steps)
+    module_exec = next(iter(walker.advance_heun.module.execs.values()))
+    name = module_exec.kernel_names[walker.advance_heun] + "_cpu_forward"
+    hooks = module_exec.get_kernel_hooks(walker.advance_heun)
+    info.write_text(json.dumps({"binary": module_exec.binary_path, "entry": name,
+                                "address": ctypes.cast(hooks.forward, ctypes.c_void_p).value}))
+
+
+def bench_defaults() -> argparse.Namespace:
+    """`hom bench`'s default options (its trajectories per batch and steps per repeat)."""
+    from hom.bench import add_arguments
+
+    ap = argparse.ArgumentParser()
+    add_arguments(ap)
+    return ap.parse_args([])
+
+
+def symbols(binary: str) -> list[tuple[int, int, str]]:
+    """(offset, size, name) of the object file's functions, sorted by offset."""
+    out = subprocess.run(["nm", "--defined-only", "-S", binary], check=True, capture_output=True, text=True).stdout
+    rows = []
+    for line in out.splitlines():
+        parts = line.split()
+        if len(parts) == 4 and parts[2] in "tT":
+            rows.append((int(parts[0], 16), int(parts[1], 16), parts[3]))
+    return sorted(rows)
+
+
+def group_of(name: str) -> str:
+    return next((label for label, mark in GROUPS if mark in name), "other compiled code")
+
+
+def attribute(ips: list[int], syms: list[tuple[int, int, str]], base: int) -> dict[str, int]:
+    """Samples per group for the sample addresses that fall inside one of the functions."""
+    starts = [s for s, _, _ in syms]
+    counts = {}
+    for ip in ips:
+        k = bisect.bisect_right(starts, ip - base) - 1
+        if k >= 0 and ip - base < syms[k][0] + syms[k][1]:
+            group = group_of(syms[k][2])
+            counts[group] = counts.get(group, 0) + 1
+    return counts
+
+
+def table(counts: dict[str, int], total: int, args) -> str:
+    inside = sum(counts.values())
+    lines = ["| part of a step | samples | share of the kernel's |", "|---|---|---|"]
+    for label in [g for g, _ in GROUPS] + ["other compiled code"]:
+        if counts.get(label):
+            lines.append(f"| {label} | {counts[label]:,} | {100 * counts[label] / inside:.1f} % |")
+    lines.append("")
+    bench = bench_defaults()
+    lines.append(f"Made by `python tools/kernel_profile.py --repeats {args.repeats}` ({args.repeats} x "
+                 f"{bench.trajectories} trajectories x {bench.steps} steps, one thread): "
+                 f"{inside:,} of the run's {total:,} samples fell in the walker module's compiled code "
+                 "(the rest is outside it: start-up, imports, loading the module and building the ensemble).")
+    return "\n".join(lines) + "\n"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeats", type=int, default=10, help="fresh launches of the bench's batch to step")
+    ap.add_argument("--out", type=Path, help="write the markdown table here (default: print it)")
+    ap.add_argument("--child", type=Path, help=argparse.SUPPRESS)
+    args = ap.parse_args()
+    if args.child:
+        child(args.repeats, args.child)
+        return 0
+    with tempfile.TemporaryDirectory() as tmp:
+        info, data = Path(tmp) / "info.json", Path(tmp) / "perf.data"
+        subprocess.run(["perf", "record", "-q", "-o", str(data), "--", sys.executable, __file__, "--repeats",
+                        str(args.repeats), "--child", str(info)], check=True)
+        where = json.loads(info.read_text())
+        script = subprocess.run(["perf", "script", "-i", str(data), "-F", "ip"], check=True, capture_output=True,
+                                text=True).stdout
+    ips = [int(x, 16) for x in script.split()]
+    syms = symbols(where["binary"])
+    entry = next(off for off, _, name in syms if name == where["entry"])
+    text = table(attribute(ips, syms, where["address"] - entry), len(ips), args)
+    if args.out:
+        args.out.write_text(text)
+    print(text, end="")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
