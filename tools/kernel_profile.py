@@ -16,6 +16,7 @@ import argparse
 import bisect
 import dataclasses
 import json
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -111,6 +112,11 @@ def main():
     if args.child:
         child(args.repeats, args.child)
         return 0
+    missing = [tool for tool in ("perf", "nm") if shutil.which(tool) is None]
+    if missing:
+        print(f"kernel_profile: {' and '.join(missing)} not found on the PATH (Linux perf and binutils are needed)",
+              file=sys.stderr)
+        return 2
     with tempfile.TemporaryDirectory() as tmp:
         info, data = Path(tmp) / "info.json", Path(tmp) / "perf.data"
         subprocess.run(["perf", "record", "-q", "-o", str(data), "--", sys.executable, __file__, "--repeats",
