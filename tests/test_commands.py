@@ -103,6 +103,19 @@ def test_every_tool_honours_help_without_side_effects(tool):
     assert after == before
 
 
+def test_kernel_profile_sorts_mnemonics_into_kinds():
+    sys.path.insert(0, str(ROOT / "tools"))
+    try:
+        import kernel_profile
+    finally:
+        sys.path.remove(str(ROOT / "tools"))
+    shuffles = "shuffles, broadcasts and extracts"
+    got = [kernel_profile.kind_of(m) for m in ("vmovupd", "mov", "movabs", "vmovq", "vmovddup", "vshufpd",
+                                               "vbroadcastsd", "vpmovzxdq", "vfmadd231pd", "vfnmadd213pd",
+                                               "vsqrtpd", "vdivpd", "kortestb", "jne")]
+    assert got == ["moves"] * 4 + [shuffles] * 4 + ["arithmetic"] * 4 + ["other"] * 2
+
+
 @pytest.mark.parametrize("preset", ["angles", "noise"])
 def test_dry_run_estimates_sweeps_with_an_axis(preset):
     res = _hom("sweep", "--preset", preset, "--dry-run")

@@ -5,9 +5,15 @@ each sample inside the compiled walker module attributed to the function that ho
 module's object file, read with `nm`), and the functions grouped by the part of a step they do.
 
     python tools/kernel_profile.py [--repeats 10] [--out docs/_kernel_profile.md]
+    python tools/kernel_profile.py --instructions   # the far pass's samples by kind of instruction
+
+With --instructions it prints instead how the samples inside the far pass's compiled function
+(the one holding the most) fall on moves, shuffles, arithmetic and the rest (binutils'
+`objdump`). A sample lands at or just after the instruction that stalled, so the split is a
+rough one.
 
 Needs `perf` (with user-space sampling allowed: kernel.perf_event_paranoid <= 2) and binutils'
-`nm` on the PATH; CPU only. Warp's JIT hides the compiled functions from perf, so the tool maps
+`nm` (and `objdump`) on the PATH; CPU only. Warp's JIT hides the compiled functions from perf, so the tool maps
 the samples itself: the address of the step kernel's entry point (Warp's symbol lookup) less its
 offset in the object file gives where the file's code lies.
 """
@@ -15,7 +21,9 @@ offset in the object file gives where the file's code lies.
 import argparse
 import bisect
 import dataclasses
+import collections
 import json
+import re
 import shutil
 import subprocess
 import sys
@@ -88,6 +96,47 @@ def attribute(ips: list[int], syms: list[tuple[int, int, str]], base: int) -> di
     return counts
 
 
+#: Kinds of x86 instruction, by mnemonic (first match counts; the rest is "other").
+KINDS = (("moves", r"v?mov(upd|apd|ups|aps|q|sd|d|slq|abs|zbl|l)?$"),
+         ("shuffles, broadcasts and extracts", r"v(shuf|unpck|extract|blend|movddup|perm|broadcast|insert|pextr|pinsr|pmov)"),
+         ("arithmetic", r"v(f?n?m(add|sub)|mul|add|sub|div|sqrt)"))
+
+
+def kind_of(mnemonic: str) -> str:
+    return next((label for label, pattern in KINDS if re.match(pattern, mnemonic)), "other")
+
+
+def instruction_kinds(ips: list[int], syms, base: int, binary: str) -> tuple[str, int, dict[str, int], int]:
+    """(function, samples in it, samples per kind of instruction, of them on moves to or from the
+    stack) for the far pass's compiled function holding the most samples."""
+    def inside(sym):
+        return [ip - base for ip in ips if sym[0] <= ip - base < sym[0] + sym[1]]
+
+    start, size, name = max((s for s in syms if "far_jacobian" in s[2]), key=lambda s: len(inside(s)))
+    samples = collections.Counter(inside((start, size, name)))
+    dis = subprocess.run(["objdump", "-d", "--no-show-raw-insn", f"--start-address={start}",
+                          f"--stop-address={start + size}", binary], check=True, capture_output=True, text=True).stdout
+    kinds, stack = collections.Counter(), 0
+    for line in dis.splitlines():
+        m = re.match(r"\s*([0-9a-f]+):\s+(\S+)\s*(.*)", line)
+        if not m:
+            continue
+        n = samples.get(int(m.group(1), 16), 0)
+        kind = kind_of(m.group(2))
+        kinds[kind] += n
+        if kind == "moves" and re.search(r"\(%r[sb]p\)", m.group(3)):
+            stack += n
+    return name, sum(samples.values()), dict(kinds), stack
+
+
+def kinds_text(name: str, total: int, kinds: dict[str, int], stack: int) -> str:
+    lines = [f"{total:,} samples in {name[:60]}... (each at or just after the instruction that stalled):"]
+    for label in [k for k, _ in KINDS] + ["other"]:
+        lines.append(f"  {label}: {kinds.get(label, 0):,} ({100 * kinds.get(label, 0) / max(total, 1):.0f} %)")
+    lines.append(f"  of the moves, to or from the stack: {stack:,} ({100 * stack / max(total, 1):.0f} %)")
+    return "\n".join(lines) + "\n"
+
+
 def table(counts: dict[str, int], total: int, args) -> str:
     inside = sum(counts.values())
     lines = ["| part of a step | samples | share of the kernel's |", "|---|---|---|"]
@@ -107,12 +156,15 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=10, help="fresh launches of the bench's batch to step")
     ap.add_argument("--out", type=Path, help="write the markdown table here (default: print it)")
+    ap.add_argument("--instructions", action="store_true",
+                    help="the far pass's samples by kind of instruction instead of the table")
     ap.add_argument("--child", type=Path, help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.child:
         child(args.repeats, args.child)
         return 0
-    missing = [tool for tool in ("perf", "nm") if shutil.which(tool) is None]
+    missing = [tool for tool in ("perf", "nm") + (("objdump",) if args.instructions else ())
+               if shutil.which(tool) is None]
     if missing:
         print(f"kernel_profile: {' and '.join(missing)} not found on the PATH (Linux perf and binutils are needed)",
               file=sys.stderr)
@@ -127,6 +179,9 @@ def main():
     ips = [int(x, 16) for x in script.split()]
     syms = symbols(where["binary"])
     entry = next(off for off, _, name in syms if name == where["entry"])
+    if args.instructions:
+        print(kinds_text(*instruction_kinds(ips, syms, where["address"] - entry, where["binary"])), end="")
+        return 0
     text = table(attribute(ips, syms, where["address"] - entry), len(ips), args)
     if args.out:
         args.out.write_text(text)
