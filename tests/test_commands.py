@@ -104,11 +104,11 @@ def test_every_tool_honours_help_without_side_effects(tool):
 
 
 def test_kernel_profile_sorts_mnemonics_into_kinds():
-    sys.path.insert(0, str(ROOT / "tools"))
-    try:
-        import kernel_profile
-    finally:
-        sys.path.remove(str(ROOT / "tools"))
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("kernel_profile", ROOT / "tools" / "kernel_profile.py")
+    kernel_profile = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(kernel_profile)
     shuffles = "shuffles, broadcasts and extracts"
     got = [kernel_profile.kind_of(m) for m in ("vmovupd", "mov", "movabs", "vmovq", "vmovddup", "vshufpd",
                                                "vbroadcastsd", "vpmovzxdq", "vfmadd231pd", "vfnmadd213pd",

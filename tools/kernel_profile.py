@@ -13,15 +13,15 @@ With --instructions it prints instead how the samples inside the far pass's comp
 rough one.
 
 Needs `perf` (with user-space sampling allowed: kernel.perf_event_paranoid <= 2) and binutils'
-`nm` (and `objdump`) on the PATH; CPU only. Warp's JIT hides the compiled functions from perf, so the tool maps
-the samples itself: the address of the step kernel's entry point (Warp's symbol lookup) less its
-offset in the object file gives where the file's code lies.
+`nm` (and `objdump`) on the PATH; CPU only. Warp's JIT hides the compiled functions from perf,
+so the tool maps the samples itself: the address of the step kernel's entry point (Warp's
+symbol lookup) less its offset in the object file gives where the file's code lies.
 """
 
 import argparse
 import bisect
-import dataclasses
 import collections
+import dataclasses
 import json
 import re
 import shutil
@@ -30,8 +30,10 @@ import sys
 import tempfile
 from pathlib import Path
 
+#: What the far pass's compiled functions' names contain.
+FAR_PASS = "far_jacobian"
 #: (part of a step, what the compiled function's name contains), first match counts.
-GROUPS = (("far nodes: push and Jacobian (far_jacobian)", "far_jacobian"),
+GROUPS = (("far nodes: push and Jacobian (far_jacobian)", FAR_PASS),
           ("near nodes, both stages (near_pair)", "near_pair"),
           ("full sums, guard fall-backs (history_sum)", "history_sum"),
           ("the step around them (advance_heun)", "advance_heun"))
@@ -84,21 +86,31 @@ def group_of(name: str) -> str:
     return next((label for label, mark in GROUPS if mark in name), "other compiled code")
 
 
-def attribute(ips: list[int], syms: list[tuple[int, int, str]], base: int) -> dict[str, int]:
-    """Samples per group for the sample addresses that fall inside one of the functions."""
+def samples_by_function(ips: list[int], syms: list[tuple[int, int, str]], base: int) -> dict:
+    """{(offset, size, name): Counter of the samples' offsets} for the functions the sample
+    addresses fall inside."""
     starts = [s for s, _, _ in syms]
-    counts = {}
+    found = collections.defaultdict(collections.Counter)
     for ip in ips:
         k = bisect.bisect_right(starts, ip - base) - 1
         if k >= 0 and ip - base < syms[k][0] + syms[k][1]:
-            group = group_of(syms[k][2])
-            counts[group] = counts.get(group, 0) + 1
+            found[syms[k]][ip - base] += 1
+    return found
+
+
+def attribute(found: dict) -> dict[str, int]:
+    """Samples per group (samples_by_function's mapping)."""
+    counts = {}
+    for (_, _, name), samples in found.items():
+        group = group_of(name)
+        counts[group] = counts.get(group, 0) + sum(samples.values())
     return counts
 
 
 #: Kinds of x86 instruction, by mnemonic (first match counts; the rest is "other").
 KINDS = (("moves", r"v?mov(upd|apd|ups|aps|q|sd|d|slq|abs|zbl|l)?$"),
-         ("shuffles, broadcasts and extracts", r"v(shuf|unpck|extract|blend|movddup|perm|broadcast|insert|pextr|pinsr|pmov)"),
+         ("shuffles, broadcasts and extracts",
+          r"v(shuf|unpck|extract|blend|movddup|perm|broadcast|insert|pextr|pinsr|pmov)"),
          ("arithmetic", r"v(f?n?m(add|sub)|mul|add|sub|div|sqrt)"))
 
 
@@ -106,14 +118,12 @@ def kind_of(mnemonic: str) -> str:
     return next((label for label, pattern in KINDS if re.match(pattern, mnemonic)), "other")
 
 
-def instruction_kinds(ips: list[int], syms, base: int, binary: str) -> tuple[str, int, dict[str, int], int]:
+def instruction_kinds(found: dict, binary: str) -> tuple[str, int, dict[str, int], int]:
     """(function, samples in it, samples per kind of instruction, of them on moves to or from the
-    stack) for the far pass's compiled function holding the most samples."""
-    def inside(sym):
-        return [ip - base for ip in ips if sym[0] <= ip - base < sym[0] + sym[1]]
-
-    start, size, name = max((s for s in syms if "far_jacobian" in s[2]), key=lambda s: len(inside(s)))
-    samples = collections.Counter(inside((start, size, name)))
+    stack) for the far pass's compiled function holding the most samples (samples_by_function's
+    mapping)."""
+    (start, size, name), samples = max(((sym, c) for sym, c in found.items() if FAR_PASS in sym[2]),
+                                       key=lambda item: sum(item[1].values()))
     dis = subprocess.run(["objdump", "-d", "--no-show-raw-insn", f"--start-address={start}",
                           f"--stop-address={start + size}", binary], check=True, capture_output=True, text=True).stdout
     kinds, stack = collections.Counter(), 0
@@ -179,10 +189,11 @@ def main():
     ips = [int(x, 16) for x in script.split()]
     syms = symbols(where["binary"])
     entry = next(off for off, _, name in syms if name == where["entry"])
+    found = samples_by_function(ips, syms, where["address"] - entry)
     if args.instructions:
-        print(kinds_text(*instruction_kinds(ips, syms, where["address"] - entry, where["binary"])), end="")
+        print(kinds_text(*instruction_kinds(found, where["binary"])), end="")
         return 0
-    text = table(attribute(ips, syms, where["address"] - entry), len(ips), args)
+    text = table(attribute(found), len(ips), args)
     if args.out:
         args.out.write_text(text)
     print(text, end="")
