@@ -6,6 +6,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -114,6 +115,30 @@ def test_kernel_profile_sorts_mnemonics_into_kinds():
                                                "vbroadcastsd", "vpmovzxdq", "vfmadd231pd", "vfnmadd213pd",
                                                "vsqrtpd", "vdivpd", "kortestb", "jne")]
     assert got == ["moves"] * 4 + [shuffles] * 4 + ["arithmetic"] * 4 + ["other"] * 2
+
+
+def test_far_extrapolation_is_exact_where_its_predictors_are():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("far_extrapolation", ROOT / "tools" / "far_extrapolation.py")
+    far = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(far)
+    steps = np.arange(40.0)[:, None, None, None]
+    at = np.stack([0.3 * steps[..., 0] + 1.0, -0.2 * steps[..., 0]], axis=-1) * np.ones((1, 2, 2, 1))
+    jac = np.broadcast_to(np.array([[2.0, 0.5], [0.5, -1.0]]), (40, 2, 2, 2, 2))
+    quadratic = {"sum": (1.0 + 0.1 * steps - 0.02 * steps ** 2) * np.ones((1, 2, 2, 2)), "jac": jac, "at": at,
+                 "scale": np.ones((40, 2, 2))}
+    linear_field = dict(quadratic, sum=np.einsum("stdij,stdj->stdi", jac, at))
+    valid = np.array([True, False])
+    # a quadratic in time: order 2 (and 4) exact, order 1 not
+    assert np.abs(far.errors(quadratic, valid, 2, 2)).max() < 1e-12
+    assert np.abs(far.errors(quadratic, valid, 3, 4)).max() < 1e-9
+    assert far.errors(quadratic, valid, 2, 1).min() > 1e-3
+    # a field linear in the position and constant in time: the Jacobian carry exact
+    assert np.abs(far.errors(linear_field, valid, 2, None)).max() < 1e-12
+    assert far.errors(quadratic, valid, 2, None).min() > 1e-3
+    # one error per skipped step and droplet of a valid trajectory
+    assert far.errors(quadratic, valid, 2, 1).size == 2 * len([s for s in range(6, 40) if s % 2])
 
 
 @pytest.mark.parametrize("preset", ["angles", "noise"])
