@@ -1,13 +1,14 @@
 """Could the far pass run every m-th step only? Its sum extrapolated in time between (docs/performance.md).
 
-Steps launches through their encounters at the paper's points A-F (7 taus from 0 to 18 / k_F, two
-realisations each, started 12 / k_F from the crossing, the default numerics) one step at a time,
-keeping what the shared predictor keeps after every step: the corrector's far sum, its Jacobian
-and where it was taken. Then, at every step that is not a multiple of m, it predicts that far
-sum from the sums kept at earlier multiples of m, as a skipped far pass would have to:
+Steps launches through their encounters at the points A-F of the paper preset (its parameters
+and numerics; 7 taus from 0 to 18 / k_F, two realisations each, started 12 / k_F from the
+crossing) one step at a time, keeping what the shared predictor keeps after every step: the
+corrector's far sum, its Jacobian and where it was taken. Then, at every step that is not a
+multiple of m, it predicts that far sum from the sums kept at earlier multiples of m, as a
+skipped far pass would have to:
 
 * ``order k``: the polynomial through the last k + 1 kept sums, extrapolated in time;
-* ``Jacobian``: the last kept sum carried to the new position by its Jacobian (the sum moved
+* ``Jacobian carry``: the last kept sum carried to the new position by its Jacobian (the sum moved
   with the droplet, unchanged in time).
 
 An error is |predicted - computed| relative to the force / beta on that droplet at that step,
@@ -22,25 +23,22 @@ import argparse
 import numpy as np
 from scipy.interpolate import BarycentricInterpolator
 
-from hom.engine import Ensemble, Numerics
+from hom.config import load_preset
+from hom.engine import Ensemble
 from hom.launch import hom_launch
-from hom.paper import PAPER_POINTS
-from hom.params import from_bath
+from hom.plan import point_params, run_numerics
 
-#: The calibrated drag at each point (data/presets/paper.toml).
-PAPER_DRAGS = {"A": 0.33, "B": 0.17, "C": 0.17, "D": 0.17, "E": 0.33, "F": 0.33}
 TAUS = np.linspace(0.0, 18.0, 7)
 
 
-def record(name: str, t_end: float):
-    """Per step [step, trajectory, droplet, ...]: far sum, its Jacobian, where it was taken, the
-    force scale (floored |force| / beta); and which trajectories kept a valid far sum throughout."""
-    point = PAPER_POINTS[name]
-    bp = from_bath(diameter_mm=point["diameter_mm"], gamma_ratio=point["gamma_ratio"], drag=PAPER_DRAGS[name])
-    p = bp.params
-    launches = [hom_launch(tau, p.speed, d_hat=bp.d_hat, seed=11, realisations=np.arange(2 * k, 2 * k + 2))
-                for k, tau in enumerate(TAUS)]
-    numerics = Numerics()
+def record(cfg, k: int, t_end: float):
+    """Per step [step, trajectory, droplet, ...] at point k of config cfg: far sum, its Jacobian,
+    where it was taken, the force scale (floored |force| / beta); and which trajectories kept a
+    valid far sum throughout."""
+    p = point_params(cfg, k)
+    launches = [hom_launch(tau, p.speed, d_hat=cfg.points[k]["d_hat"], seed=11,
+                           realisations=np.arange(2 * j, 2 * j + 2)) for j, tau in enumerate(TAUS)]
+    numerics = run_numerics(cfg, k)
     ens = Ensemble(p, np.concatenate([a for a, _ in launches]) * 0.12, np.concatenate([v for _, v in launches]),
                    numerics=numerics)
     rows = {"sum": [], "jac": [], "at": [], "scale": [], "valid": []}
@@ -81,8 +79,10 @@ def main(argv=None):
     args = ap.parse_args(argv)
     print("| point | m | predictor | median | 99th percentile | maximum | n |")
     print("|---|---|---|---|---|---|---|")
-    for name in PAPER_POINTS:
-        rec, valid = record(name, args.t_end)
+    cfg = load_preset("paper")
+    for k, point in enumerate(cfg.points):
+        name = point["name"]
+        rec, valid = record(cfg, k, args.t_end)
         for every in args.every:
             for order in (1, 2, 4, None):
                 e = errors(rec, valid, every, order)
