@@ -16,3 +16,17 @@ def point_c():
     from hom.params import from_bath
 
     return from_bath(**PAPER_POINTS["C"], drag=0.17).params
+
+
+@pytest.fixture(scope="session")
+def tool_module():
+    """tools/<name>.py loaded as a module (the tools are scripts, not a package)."""
+    import importlib.util
+
+    def load(name: str):
+        spec = importlib.util.spec_from_file_location(name, ROOT / "tools" / f"{name}.py")
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+        return module
+
+    return load

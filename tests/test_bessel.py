@@ -46,18 +46,15 @@ def test_j1_over_x_is_regular_at_zero_and_j1_is_odd():
 _NUMBER = r"-?\d+\.\d*(?:e[-+]?\d+)?"
 
 
-def test_generated_kernel_file_equals_its_generator_output():
+def test_generated_kernel_file_equals_its_generator_output(tool_module):
     """kernels/bessel.py is what tools/gen_bessel.py writes (no hand edits, no stale fit): the
     same text with every number masked, and the numbers within 2e-15 of a fresh fit. (numpy's
     BLAS picks other kernels on other CPUs, and the least-squares fit moves in the last bits.)"""
-    import importlib.util
     import re
     from pathlib import Path
 
     root = Path(__file__).resolve().parents[1]
-    spec = importlib.util.spec_from_file_location("gen_bessel", root / "tools" / "gen_bessel.py")
-    gen = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(gen)
+    gen = tool_module("gen_bessel")
     fresh, shipped = gen.render(), (root / "kernels" / "bessel.py").read_text()
     assert re.sub(_NUMBER, "N", fresh) == re.sub(_NUMBER, "N", shipped)
     a = np.array([float(v) for v in re.findall(_NUMBER, fresh)])

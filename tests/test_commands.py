@@ -104,12 +104,8 @@ def test_every_tool_honours_help_without_side_effects(tool):
     assert after == before
 
 
-def test_kernel_profile_sorts_mnemonics_into_kinds():
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("kernel_profile", ROOT / "tools" / "kernel_profile.py")
-    kernel_profile = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(kernel_profile)
+def test_kernel_profile_sorts_mnemonics_into_kinds(tool_module):
+    kernel_profile = tool_module("kernel_profile")
     shuffles = "shuffles, broadcasts and extracts"
     got = [kernel_profile.kind_of(m) for m in ("vmovupd", "mov", "movabs", "vmovq", "vmovddup", "vshufpd",
                                                "vbroadcastsd", "vpmovzxdq", "vfmadd231pd", "vfnmadd213pd",
@@ -117,12 +113,8 @@ def test_kernel_profile_sorts_mnemonics_into_kinds():
     assert got == ["moves"] * 4 + [shuffles] * 4 + ["arithmetic"] * 4 + ["other"] * 2
 
 
-def test_far_extrapolation_is_exact_where_its_predictors_are():
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("far_extrapolation", ROOT / "tools" / "far_extrapolation.py")
-    far = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(far)
+def test_far_extrapolation_is_exact_where_its_predictors_are(tool_module):
+    far = tool_module("far_extrapolation")
     steps = np.arange(40.0)[:, None, None, None]
     at = np.stack([0.3 * steps[..., 0] + 1.0, -0.2 * steps[..., 0]], axis=-1) * np.ones((1, 2, 2, 1))
     jac = np.broadcast_to(np.array([[2.0, 0.5], [0.5, -1.0]]), (40, 2, 2, 2, 2))

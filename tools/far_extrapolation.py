@@ -50,7 +50,7 @@ def record(cfg, k: int, t_end: float):
         rows["at"].append(ens.far_at.numpy().copy())
         rows["valid"].append(ens.far_valid.numpy().copy())
         rows["scale"].append(np.maximum(np.linalg.norm(ens.force(), axis=-1) / p.beta, floor))
-    out = {k: np.array(v) for k, v in rows.items()}
+    out = {key: np.array(v) for key, v in rows.items()}
     return out, out.pop("valid").all(axis=0).astype(bool)
 
 
