@@ -19,8 +19,8 @@ from hom.device import default_threads, init_warp
 from hom.engine import Ensemble
 from hom.errors import ParameterError
 from hom.kernels import status as status_codes
-from hom.numerics import (DEFAULT_BESSEL, DEFAULT_DT, DEFAULT_HISTORY, DEFAULT_PREDICTOR, DEFAULT_TIERS,
-                          DEFAULT_TOL, Numerics, record_schedule)
+from hom.numerics import (DEFAULT_BESSEL, DEFAULT_DT, DEFAULT_HISTORY, DEFAULT_INTEGRATOR, DEFAULT_PREDICTOR,
+                          DEFAULT_TIERS, DEFAULT_TOL, Numerics, record_schedule)
 from hom.params import DropletParams, ModelParams
 
 if TYPE_CHECKING:  # imported where used: a sweep steps without it (hom.store.load_writer)
@@ -151,6 +151,7 @@ def simulate(
     tol: float = DEFAULT_TOL,
     bessel: str = DEFAULT_BESSEL,
     predictor: str = DEFAULT_PREDICTOR,
+    integrator: str = DEFAULT_INTEGRATOR,
     record_every: float | None = None,
     device: str = "cpu",
     threads: int | None = None,
@@ -166,7 +167,7 @@ def simulate(
         velocities: the same shape in 1/(k_F T_F M_e); the droplets are already walking
             (straight past at the initial velocity).
         t_end: end time [T_F M_e], a multiple of dt.
-        dt, history, tiers, tol, bessel, predictor: the numerics (:class:`hom.numerics.Numerics`).
+        dt, history, tiers, tol, bessel, predictor, integrator: the numerics (:class:`hom.numerics.Numerics`).
         record_every: sampling of the returned trajectories [T_F M_e] (default: t = 0 and t_end).
         device, threads: Warp device; CPU threads (default every core).
         split_flip, split_halfwidth: the beam splitter (as :class:`Ensemble`).
@@ -176,7 +177,8 @@ def simulate(
         droplet, time), and ``status`` [trajectory] (0 ok, 1 diverged); the parameters and the
         numerics are attributes.
     """
-    numerics = Numerics(dt=dt, history=history, tiers=tiers, tol=tol, bessel=bessel, predictor=predictor)
+    numerics = Numerics(dt=dt, history=history, tiers=tiers, tol=tol, bessel=bessel, predictor=predictor,
+                        integrator=integrator)
     positions = np.asarray(positions, dtype=np.float64)
     velocities = np.asarray(velocities, dtype=np.float64)
     if positions.ndim == 2:

@@ -2,8 +2,9 @@
 
 Times the engine on a HOM launch at point-C-like parameters (64 trajectories, every core) with
 the default history rule (Gauss-Legendre panels, shared predictor) and the two reference rules
-(brute force, Gregory tiers), and the plain-numpy reference of hom.reference at the same dt and
-history window, all in one run. Reports the median of
+(brute force, Gregory tiers), Heun's steps at --dt; the default rule with the order-5 exponential
+Adams-Bashforth steps at --etd-dt (row etd5, hom.multistep); and the plain-numpy reference of
+hom.reference at --dt and the same history window, all in one run. Reports the median of
 repeats: trajectories/s (for a t = 250 run), per core, history terms/s, ns per term, the share
 of wall time spent in the step kernel, the ratio to numpy, and the fraction of the CPU's peak
 double-precision rate the terms reach (FLOPS_PER_TERM). ``--breakdown`` adds what each piece
@@ -26,17 +27,20 @@ import numpy as np
 from hom.cf import LAMBDA_F
 from hom.device import default_threads, init_warp
 from hom.engine import RING_LAYOUTS, Ensemble, Numerics
+from hom.numerics import ETD_DT
 from hom.errors import HomError
 from hom.launch import hom_launch
 from hom.paper import PAPER_POINTS
 from hom.params import from_bath
 from hom.reference import ReferenceWalkers
 
-DESCRIPTION = ("Time the engine (the default Gauss rule and the brute-force and tiered reference rules) and the "
+DESCRIPTION = ("Time the engine (the default Gauss rule and the brute-force and tiered reference rules, Heun's "
+               "steps; and the Gauss rule with the order-5 exponential Adams-Bashforth steps, etd5) and the "
                "plain-numpy reference on a point-C-like droplet; report medians of repeats: trajectories/s, "
                "history terms/s, ns per term, kernel share.")
-#: The rows of the table: the brute-force and tiered reference rules, and the default rule.
-PATHS = ("brute", "tiers", "gauss")
+#: The rows of the table: the brute-force and tiered reference rules, the default rule, and the
+#: default rule stepped by the order-5 exponential Adams-Bashforth scheme (at --etd-dt).
+PATHS = ("brute", "tiers", "gauss", "etd5")
 #: The bench's droplet stays at the paper's printed d_hat of point C, so timings compare across versions.
 BENCH_D_HAT = 0.13
 
@@ -122,9 +126,11 @@ def time_engine(p, pos, vel, numerics: Numerics, *, steps: int, threads: int, de
 
 def terms_per_step(numerics: Numerics, table, n_drop: int) -> float:
     """History terms one trajectory sums per step: both Heun stages over every node and droplet
-    pair, or with the shared predictor the corrector's every node and the predictor's near ones
-    (padding not counted)."""
+    pair, or with the shared predictor the corrector's every node and the predictor's near ones,
+    or the multistep scheme's one pass over every node (padding not counted)."""
     pairs = n_drop * n_drop
+    if numerics.integrator == "etd5":
+        return pairs * table.terms_per_source
     if numerics.shares and n_drop == 2:
         near = float(np.mean([(table.weight[r, : table.near[r]] != 0).sum() for r in range(table.period)]))
         return pairs * (table.terms_per_source + near)
@@ -215,6 +221,7 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--threads", type=int, default=None, metavar="N",
                     help="CPU threads, each stepping its own shard of the batch (default: every core)")
     ap.add_argument("--dt", type=float, default=Numerics().dt, help="time step [T_F M_e]")
+    ap.add_argument("--etd-dt", type=float, default=ETD_DT, help="time step of the etd5 row [T_F M_e]")
     ap.add_argument("--history", type=float, default=Numerics().history,
                     help="memory window of the history sum [T_F M_e]")
     ap.add_argument("--tol", type=float, default=Numerics().tol,
@@ -262,17 +269,19 @@ def run(args: argparse.Namespace) -> int:
     results["cpu"] = cpu
     print(f"hom.bench: the bench's pinned point-C-like droplet (d_hat {BENCH_D_HAT}, a_A sqrt 2: kappa={p.kappa:.3f}, "
           f"beta={p.beta:.3f}, alpha_hat={p.alpha_hat:.4f}; a sweep's point C is d_hat 0.126, a_A 1.7), "
-          f"{args.trajectories} trajectories, dt={args.dt:g}, history={args.history:g}, "
+          f"{args.trajectories} trajectories, dt={args.dt:g} (etd5: {args.etd_dt:g}), history={args.history:g}, "
           f"device={args.device}, threads={threads}, ring layout {args.ring_layout}")
     rows = {}
-    for label, tiers, bessel in (("brute", "brute", "exact"), ("tiers", "auto", "table"), ("gauss", "gauss", "table")):
-        num = dataclasses.replace(numerics, tiers=tiers, bessel=bessel)
+    etd = Numerics(dt=args.etd_dt, history=args.history, tol=args.tol, integrator="etd5")
+    for label, num in (("brute", dataclasses.replace(numerics, tiers="brute", bessel="exact")),
+                       ("tiers", dataclasses.replace(numerics, tiers="auto")), ("gauss", numerics), ("etd5", etd)):
+        bessel = num.bessel
         steps = args.brute_steps if label == "brute" else args.steps
         wall, share, terms, plan = time_engine(p, pos, vel, num, steps=steps, threads=threads,
                                                device=args.device, repeats=args.repeats,
                                                ring_layout=args.ring_layout)
         per_traj_step = wall / (steps * args.trajectories)
-        traj_per_s = 1.0 / (per_traj_step * t_end / args.dt)
+        traj_per_s = 1.0 / (per_traj_step * t_end / num.dt)
         terms_per_s = terms / per_traj_step
         ceiling = peak / FLOPS_PER_TERM[bessel]  # terms/s at the peak flop rate
         rows[label] = dict(wall_s=wall, kernel_share=share, terms_per_traj_step=terms,
@@ -280,7 +289,7 @@ def run(args: argparse.Namespace) -> int:
                            trajectories_per_s_per_core=traj_per_s / threads, terms_per_s=terms_per_s,
                            ns_per_term=1e9 / terms_per_s, ceiling_terms_per_s=ceiling, flops_per_term=FLOPS_PER_TERM[bessel],
                            ceiling_fraction=terms_per_s / ceiling if args.device == "cpu" else None,
-                           plan=plan.describe())
+                           plan=plan.describe(), dt=num.dt, integrator=num.integrator)
     if not args.no_reference:
         num = Numerics(dt=args.dt, history=args.history)
         wall = time_reference(p, pos, vel, num, steps=args.reference_steps, repeats=args.repeats)
@@ -289,8 +298,8 @@ def run(args: argparse.Namespace) -> int:
                              trajectories_per_s_t250=1.0 / (ref_traj_step * t_end / args.dt),
                              terms_per_s=rows["brute"]["terms_per_traj_step"] / ref_traj_step,
                              ns_per_term=1e9 * ref_traj_step / rows["brute"]["terms_per_traj_step"])
-        for label in PATHS:
-            rows[label]["ratio_to_numpy"] = ref_traj_step / rows[label]["traj_step_s"]
+        for label in PATHS:  # per trajectory to t = 250, so that rows at another dt compare
+            rows[label]["ratio_to_numpy"] = rows[label]["trajectories_per_s_t250"] / rows["numpy"]["trajectories_per_s_t250"]
     results["rows"] = rows
     results["peak_flops"] = peak
     print(f"{'path':8s} {'traj/s (t=250)':>15s} {'per core':>10s} {'terms/s':>10s} {'ns/term':>8s} {'terms/step':>11s} "

@@ -15,7 +15,8 @@ from hom.classify import UNBOUND_SEPARATION
 from hom.device import init_warp
 from hom.errors import ParameterError
 from hom.kernels import walker
-from hom.numerics import SHARED_GUARD, SPEED_LIMIT_FACTOR, Numerics
+from hom.multistep import etd_tables, ou_increments
+from hom.numerics import ETD_DEPTH, SHARED_GUARD, SPEED_LIMIT_FACTOR, Numerics
 from hom.params import ModelParams
 from hom.history import quadrature_struct
 
@@ -168,6 +169,14 @@ class Ensemble:
         self._kappa = wp.array(np.array(self.droplets.kappa, dtype=np.float64), dtype=wp.float64, device=dev)
         self._beta = wp.array(np.array([self.droplets.beta[i][i] for i in range(n_drop)], dtype=np.float64),
                               dtype=wp.float64, device=dev)
+        if numerics.integrator == "etd5":
+            self._kernel = walker.advance_etd
+            # the past forces / kappa of the multistep scheme, and how many of them are known
+            self.accel = wp.zeros((n_traj, n_drop, ETD_DEPTH), dtype=wp.vec2d, device=dev)
+            self.known = wp.zeros(n_traj, dtype=int, device=dev)
+            tables = (*etd_tables(numerics.dt, self.droplets.kappa, ETD_DEPTH + 1),
+                      ou_increments(numerics.dt, self.droplets.kappa))
+            self._etd = [wp.array(x, dtype=wp.float64, device=dev) for x in tables]
         wp.launch(walker.fill_straight_history, dim=(n_traj, n_drop, cap),
                   inputs=[self.pos, self.vel, numerics.dt, self.hist], device=dev)
 
@@ -181,19 +190,19 @@ class Ensemble:
         if n_steps <= 0:
             return
         if self._step_cmd is None:  # recorded once: a replay skips packing the arguments again
-            self._step_cmd = wp.launch(
-                self._kernel,
-                dim=self.n_traj,
-                inputs=[
-                    self.pos, self.vel, self.hist, self.force0, self.pos_pred, self.vel_pred,
-                    self.far_sum, self.far_jac, self.far_at, self.far_valid,
-                    self.status, self.split_flip, self.split_done, self.step, n_steps,
-                    self._kappa, self._beta, self._quadrature, self.share, SHARED_GUARD, self.speed_limit,
-                    self.split_halfwidth, self.noise_key, self.noise_sigma, self.noise_on, self.encounter2,
-                ],
-                device=self.device,
-                record_cmd=True,
-            )
+            if self.numerics.integrator == "etd5":
+                inputs = [self.pos, self.vel, self.hist, self.accel, self.known, self.status, self.split_flip,
+                          self.split_done, self.step, n_steps, self._kappa, self._beta, *self._etd, self._quadrature,
+                          self.speed_limit, self.split_halfwidth, self.noise_key, self.noise_sigma, self.noise_on,
+                          self.encounter2]
+            else:
+                inputs = [self.pos, self.vel, self.hist, self.force0, self.pos_pred, self.vel_pred,
+                          self.far_sum, self.far_jac, self.far_at, self.far_valid,
+                          self.status, self.split_flip, self.split_done, self.step, n_steps,
+                          self._kappa, self._beta, self._quadrature, self.share, SHARED_GUARD, self.speed_limit,
+                          self.split_halfwidth, self.noise_key, self.noise_sigma, self.noise_on, self.encounter2]
+            self._step_cmd = wp.launch(self._kernel, dim=self.n_traj, inputs=inputs, device=self.device,
+                                       record_cmd=True)
         self._step_cmd.set_param_by_name("step0", self.step)
         self._step_cmd.set_param_by_name("n_steps", n_steps)
         self._step_cmd.launch()

@@ -38,6 +38,19 @@ DEFAULT_TOL = 1e-4
 #: the reference rules (so that they stay the plain Heun scheme they were checked as).
 DEFAULT_PREDICTOR = "auto"
 PREDICTORS = ("auto", "shared", "full")
+#: Time stepping: "heun" (modified Euler, Heun's predictor-corrector) or "etd5" (exponential
+#: Adams-Bashforth of order 5: the drag exact over a step, one force per step; hom.multistep).
+DEFAULT_INTEGRATOR = "heun"
+INTEGRATORS = ("heun", "etd5")
+#: Steps of past forces the "etd5" scheme keeps (its order less one).
+ETD_DEPTH = 4
+#: [T_F M_e] The step at which "etd5" is closer to the converged trajectory than "heun" at
+#: DEFAULT_DT at every paper point, in the median and the largest error (tools/step_order.py;
+#: docs/performance.md); at 1/4 it is not.
+ETD_DT = 1.0 / 8.0
+#: The lightest droplet (kappa [T_F M_e], point F) at which that comparison was made; the kappa / 5
+#: rule below is Heun's, and lighter droplets are not yet checked for etd5.
+ETD_CHECKED_KAPPA = 0.358
 #: [1/k_F] The shared predictor sums afresh where the position moved farther than this from the
 #: corrector's prediction (its error is second order in that distance).
 SHARED_GUARD = 0.05
@@ -73,7 +86,8 @@ class Numerics:
     (every step), or an explicit tuple of (start z [T_F M_e], stride [steps]). tol: target
     relative force error. bessel: "table" (interpolated, error ~1e-9) or "exact" (~1e-13).
     predictor: "shared" (Heun's predictor reuses the corrector's far nodes), "full", or "auto"
-    (shared for "gauss", full for the reference rules: :attr:`shares`).
+    (shared for "gauss", full for the reference rules: :attr:`shares`). integrator: "heun", or
+    "etd5" (exponential Adams-Bashforth of order 5, hom.multistep; it has no predictor).
     The brute-force reference is ``Numerics(tiers="brute", bessel="exact")``.
     """
 
@@ -83,6 +97,7 @@ class Numerics:
     tol: float = DEFAULT_TOL
     bessel: str = DEFAULT_BESSEL
     predictor: str = DEFAULT_PREDICTOR
+    integrator: str = DEFAULT_INTEGRATOR
 
     def __post_init__(self):
         lo, hi = DT_RANGE
@@ -95,6 +110,8 @@ class Numerics:
             raise ParameterError(f"tiers = {self.tiers!r} is not allowed; allowed: {', '.join(TIERS)}, or (z, stride) pairs")
         if self.predictor not in PREDICTORS:
             raise ParameterError(f"predictor = {self.predictor!r} is not allowed; allowed: {', '.join(PREDICTORS)}")
+        if self.integrator not in INTEGRATORS:
+            raise ParameterError(f"integrator = {self.integrator!r} is not allowed; allowed: {', '.join(INTEGRATORS)}")
         if self.bessel not in BESSEL:
             raise ParameterError(f"bessel = {self.bessel!r} is not allowed; allowed: {', '.join(BESSEL)}")
         lo, hi = TOL_RANGE
@@ -104,6 +121,8 @@ class Numerics:
     @property
     def shares(self) -> bool:
         """Whether Heun's predictor takes the far nodes from the previous corrector."""
+        if self.integrator != "heun":
+            return False
         return self.predictor == "shared" or (self.predictor == "auto" and self.tiers == "gauss")
 
     def plan(self, params: ModelParams, *, lanes: int = 4) -> NodeTable:

@@ -17,7 +17,7 @@ from hom.config import SweepConfig, point_droplets
 from hom.early_stop import covers
 from hom.errors import ParameterError
 from hom.launch import disk_jitter, hom_launch
-from hom.numerics import MAX_DT_PER_KAPPA, Numerics
+from hom.numerics import ETD_CHECKED_KAPPA, MAX_DT_PER_KAPPA, Numerics
 from hom.params import DropletParams, ModelParams
 
 
@@ -123,7 +123,7 @@ def run_numerics(cfg: SweepConfig, point: int) -> Numerics:
     point's own time step."""
     run = cfg.section("run")
     return Numerics(dt=cfg.points[point]["dt"], history=run["history"], tiers=run["tiers"], tol=run["tol"],
-                    bessel=run["bessel"], predictor=run["predictor"])
+                    bessel=run["bessel"], predictor=run["predictor"], integrator=run["integrator"])
 
 
 def step_per_kappa(point: dict) -> float:
@@ -134,7 +134,17 @@ def step_per_kappa(point: dict) -> float:
 
 def step_notes(cfg: SweepConfig) -> list[str]:
     """One line naming the points whose time step is coarser than MAX_DT_PER_KAPPA of a
-    droplet's relaxation time kappa, where the step is known to move the classes (docs/numerics.md)."""
+    droplet's relaxation time kappa, where Heun's step is known to move the classes
+    (docs/numerics.md); with the etd5 scheme (which integrates the drag exactly), one naming the
+    points lighter than any where its step was checked (ETD_CHECKED_KAPPA)."""
+    if cfg.section("run")["integrator"] != "heun":
+        light = [f"{p['name']} (kappa = {min(p['droplet_kappa']):.3f})" for p in cfg.points
+                 if min(p["droplet_kappa"]) < ETD_CHECKED_KAPPA * (1 - 1e-12)]
+        if not light:
+            return []
+        shown = "; ".join(light[:3]) + (f"; and {len(light) - 3} more" if len(light) > 3 else "")
+        return [f"the etd5 step was checked down to kappa = {ETD_CHECKED_KAPPA:g} only; lighter at {len(light)} "
+                f"point(s): {shown}"]
     per_kappa = [(p["name"], step_per_kappa(p)) for p in cfg.points]
     coarse = [f"{name} (dt = {r:.2f} kappa)" for name, r in per_kappa if r > MAX_DT_PER_KAPPA * (1 + 1e-12)]
     if not coarse:

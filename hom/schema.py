@@ -69,6 +69,9 @@ SCHEMA: dict[str, dict[str, Key]] = {
                          "Heun's predictor: shared (the far nodes from the previous corrector, with their "
                          "Jacobian), full, or auto (shared with gauss, full with the reference rules)",
                          choices=numerics.PREDICTORS),
+        "integrator": Key(str, numerics.DEFAULT_INTEGRATOR, "", ", ".join(numerics.INTEGRATORS),
+                          "time stepping: heun (modified Euler) or etd5 (exponential Adams-Bashforth of order 5: the "
+                          "drag exact over a step, one force per step; no predictor)", choices=numerics.INTEGRATORS),
         "bessel": Key(str, numerics.DEFAULT_BESSEL, "", ", ".join(numerics.BESSEL), "Bessel functions in the history sum",
                       choices=numerics.BESSEL),
         "device": Key(str, "cpu", "", "cpu, cuda:N", "Warp device"),

@@ -1,6 +1,6 @@
 """Warp device code: the history sums over a residue's blocks of nodes (hom.kernels.quadrature)
 for one droplet (history_sum: the push or the height, over all, the near or the far nodes) and
-for both droplets of a pair at once (near_pair, far_jacobian: each source's node positions
+for both droplets of a pair at once (pair_push, far_jacobian: each source's node positions
 interpolated once for both receivers, the far sum with its Jacobian). Functions only.
 """
 
@@ -198,42 +198,48 @@ def far_jacobian(stencil: int):
     return pair
 
 
-def near_pair(stencil: int):
-    """A @wp.func: the near nodes' push on droplets 0 and 1 of a pair at r0, r1 at absolute
-    step ``step``: (push0, push1), each source's node positions interpolated once for both, its
-    terms entering each receiver's lane sums with their coupling."""
-    positions = node_positions(stencil)
+def pair_push(part: int):
+    """A function of the stencil making a @wp.func: the push of the nodes of ``part`` (NEAR or
+    ALL) on droplets 0 and 1 of a pair at r0, r1 at absolute step ``step``: (push0, push1), each
+    source's node positions interpolated once for both, its terms entering each receiver's lane
+    sums with their coupling."""
 
-    @wp.func
-    def term(r: wp.vec2d, p: mat24d, a: wp.vec4d, w: wp.vec4d, q: HistoryQuadrature) -> mat24d:
-        d = offsets4(r, p)
-        rho2 = squares4(d)
-        f = wp.cw_mul(w, push_factor(sqrt4(rho2), rho2, a, q))
-        return mat24d(f[0] * d[0, 0], f[1] * d[0, 1], f[2] * d[0, 2], f[3] * d[0, 3],
-                      f[0] * d[1, 0], f[1] * d[1, 1], f[2] * d[1, 2], f[3] * d[1, 3])
+    def variant(stencil: int):
+        positions = node_positions(stencil)
 
-    @wp.func
-    def pair(b: int, r0: wp.vec2d, r1: wp.vec2d, hist: wp.array3d(dtype=wp.vec2d), step: int, q: HistoryQuadrature):
-        cap = hist.shape[2]
-        blocks = block_range(q, step, NEAR)
-        now = step % cap
-        s0 = mat24d()
-        s1 = mat24d()
-        for g in range(blocks[0], blocks[1]):
-            p0 = positions(hist, b, 0, now, g, q)
-            p1 = positions(hist, b, 1, now, g, q)
-            a = q.damp[g]
-            w = q.weight[g]
-            s0 += term(r0, p0, a, w * q.coupling[0, 0], q) + term(r0, p1, a, w * q.coupling[0, 1], q)
-            s1 += term(r1, p0, a, w * q.coupling[1, 0], q) + term(r1, p1, a, w * q.coupling[1, 1], q)
-        return lane_sum(s0[0], s0[1]), lane_sum(s1[0], s1[1])
+        @wp.func
+        def term(r: wp.vec2d, p: mat24d, a: wp.vec4d, w: wp.vec4d, q: HistoryQuadrature) -> mat24d:
+            d = offsets4(r, p)
+            rho2 = squares4(d)
+            f = wp.cw_mul(w, push_factor(sqrt4(rho2), rho2, a, q))
+            return mat24d(f[0] * d[0, 0], f[1] * d[0, 1], f[2] * d[0, 2], f[3] * d[0, 3],
+                          f[0] * d[1, 0], f[1] * d[1, 1], f[2] * d[1, 2], f[3] * d[1, 3])
 
-    return pair
+        @wp.func
+        def pair(b: int, r0: wp.vec2d, r1: wp.vec2d, hist: wp.array3d(dtype=wp.vec2d), step: int,
+                 q: HistoryQuadrature):
+            cap = hist.shape[2]
+            blocks = block_range(q, step, part)
+            now = step % cap
+            s0 = mat24d()
+            s1 = mat24d()
+            for g in range(blocks[0], blocks[1]):
+                p0 = positions(hist, b, 0, now, g, q)
+                p1 = positions(hist, b, 1, now, g, q)
+                a = q.damp[g]
+                w = q.weight[g]
+                s0 += term(r0, p0, a, w * q.coupling[0, 0], q) + term(r0, p1, a, w * q.coupling[0, 1], q)
+                s1 += term(r1, p0, a, w * q.coupling[1, 0], q) + term(r1, p1, a, w * q.coupling[1, 1], q)
+            return lane_sum(s0[0], s0[1]), lane_sum(s1[0], s1[1])
+
+        return pair
+
+    return variant
 
 
 def by_stencil(variant):
     """A @wp.func on (b, r0, r1, hist, step, q) calling ``variant(1)`` or ``variant(4)`` by the
-    quadrature's stencil (near_pair, far_jacobian): each compiled once, no switch inside their loops."""
+    quadrature's stencil (pair_push, far_jacobian): each compiled once, no switch inside their loops."""
     stepped = variant(1)
     interpolated = variant(4)
 
@@ -247,8 +253,9 @@ def by_stencil(variant):
     return dispatched
 
 
-#: The near nodes' push on the two droplets of a pair (near_pair).
-history_near_pair = by_stencil(near_pair)
+#: The near nodes' push on the two droplets of a pair, and every node's (pair_push).
+history_near_pair = by_stencil(pair_push(NEAR))
+history_push_pair = by_stencil(pair_push(ALL))
 #: The far nodes' push on the two droplets of a pair and its Jacobians (far_jacobian).
 history_far_jacobian = by_stencil(far_jacobian)
 

@@ -133,49 +133,6 @@ def test_far_extrapolation_is_exact_where_its_predictors_are(tool_module):
     assert far.errors(quadratic, valid, 2, 1).size == 2 * len([s for s in range(6, 40) if s % 2])
 
 
-def _drag_solution(a, h, kappa, v0):
-    """v(h), r(h) - r(0) of v' = -v / kappa + a(t), r' = v from v(0) = v0, by scipy's quadrature."""
-    from scipy.integrate import quad
-
-    def v(t):
-        return np.exp(-t / kappa) * v0 + quad(lambda s: np.exp(-(t - s) / kappa) * a(s), 0.0, t, epsabs=1e-14,
-                                              epsrel=1e-13)[0]
-
-    return v(h), quad(v, 0.0, h, epsabs=1e-14, epsrel=1e-13)[0]
-
-
-def test_step_order_scheme_is_exact_for_polynomial_forcing_and_of_its_order(tool_module):
-    so = tool_module("step_order")
-    kappa = np.array([0.4, 1.3])
-    # a force polynomial in time of degree order - 1: one step exact (against scipy's quadrature)
-    for order, a in ((1, lambda t: 0.7 + 0.0 * t), (3, lambda t: 1.0 + 2.0 * t - 0.5 * t * t),
-                     (5, lambda t: 0.3 - t + 0.4 * t ** 3 + 0.2 * t ** 4)):
-        h = 0.2
-        accel = [np.full((2, 2), a(-n * h)) for n in range(order)]
-        r, v = so.etd_step(np.zeros((2, 2)), np.full((2, 2), 0.5), accel, h, kappa)
-        for i, k in enumerate(kappa):
-            v_h, dr = _drag_solution(a, h, k, 0.5)
-            assert v[i] == pytest.approx(np.full(2, v_h), abs=1e-12)
-            assert r[i] == pytest.approx(np.full(2, dr), abs=1e-12)
-
-    # a(t) = cos t from rest, stepped to t = 2 (the first order - 1 steps exact): the error falls as h^order
-    def error(order, h):
-        n = int(round(2.0 / h))
-        r, v, accel = np.zeros((1, 2)), np.zeros((1, 2)), []
-        exact = [_drag_solution(np.cos, m * h, 0.5, 0.0) for m in range(1, order)]
-        for m in range(n):
-            accel = [np.full((1, 2), np.cos(m * h))] + accel[: order - 1]
-            if m + 1 < order:
-                v, r = (np.full((1, 2), x) for x in exact[m])
-            else:
-                r, v = so.etd_step(r, v, accel, h, np.array([0.5]))
-        return abs(r[0, 0] - _drag_solution(np.cos, 2.0, 0.5, 0.0)[1])
-
-    for order in (3, 5):
-        ratio = error(order, 0.1) / error(order, 0.05)
-        assert 0.7 * 2 ** order < ratio < 1.4 * 2 ** order
-
-
 @pytest.mark.parametrize("preset", ["angles", "noise"])
 def test_dry_run_estimates_sweeps_with_an_axis(preset):
     res = _hom("sweep", "--preset", preset, "--dry-run")

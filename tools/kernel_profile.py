@@ -34,7 +34,7 @@ from pathlib import Path
 FAR_PASS = "far_jacobian"
 #: (part of a step, what the compiled function's name contains), first match counts.
 GROUPS = (("far nodes: push and Jacobian (far_jacobian)", FAR_PASS),
-          ("near nodes, both stages (near_pair)", "near_pair"),
+          ("near nodes, both stages (pair_push)", "pair_push"),
           ("full sums, guard fall-backs (history_sum)", "history_sum"),
           ("the step around them (advance_heun)", "advance_heun"))
 

@@ -8,7 +8,7 @@ then with a converged trajectory:
 
 * ``Heun``: the engine's own steps (``hom.engine.Ensemble.advance``), what sweeps use;
 * ``ETD-ABp``: kappa r'' + r' = F with the drag integrated exactly over a step and F / kappa
-  taken as the polynomial through its values at the last p steps (:func:`etd_weights`): one
+  taken as the polynomial through its values at the last p steps (hom.multistep): one
   force per step, at the new position, and no predictor, so in a kernel a step would cost the
   corrector's pass without the Jacobian (a whole walker step without the Jacobian's terms was
   1.23-1.28 times faster, docs/performance.md). Its first p - 1 steps are taken from the
@@ -28,46 +28,15 @@ import argparse
 import dataclasses
 
 import numpy as np
-from numpy.polynomial.legendre import leggauss
 
 from hom.config import load_preset
 from hom.engine import Ensemble
-from hom.lagrule import lagrange_weights
 from hom.launch import hom_launch
+from hom.multistep import etd_step
 from hom.plan import point_params, run_numerics
 
 TAUS = np.linspace(0.0, 18.0, 7)
 REFERENCE_DT = 1.0 / 128.0
-#: Gauss-Legendre nodes for the weights' integrals (their integrands are smooth on one step).
-WEIGHT_NODES = 32
-
-
-def etd_weights(h: float, kappa: float, order: int) -> tuple[float, np.ndarray, np.ndarray]:
-    """The exponential Adams-Bashforth step for v' = -v / kappa + a(t), r' = v over [0, h] with
-    a(s) the polynomial through a_n, a_(n-1), ... at s = 0, -h, ... (``order`` values):
-
-        v_(n+1) = E v_n + sum_k wv[k] a_(n-k),   r_(n+1) = r_n + kappa (1 - E) v_n + sum_k wr[k] a_(n-k)
-
-    Returns (E, wv [order], wr [order]); E = exp(-h / kappa)."""
-    x, w = leggauss(WEIGHT_NODES)
-    s, w = 0.5 * h * (x + 1.0), 0.5 * h * w
-    nodes = -h * np.arange(order)
-    basis = np.array([lagrange_weights(x, nodes) for x in s]).T  # [k, node]
-    wv = basis @ (w * np.exp(-(h - s) / kappa))
-    wr = basis @ (w * kappa * (1.0 - np.exp(-(h - s) / kappa)))
-    return float(np.exp(-h / kappa)), wv, wr
-
-
-def etd_step(r, v, accel: list, h: float, kappa: np.ndarray):
-    """One step of :func:`etd_weights` for r, v [..., droplet, 2], accel the newest values of
-    a = F / kappa first [..., droplet, 2] each, kappa [droplet]."""
-    order = len(accel)
-    new_r, new_v = np.empty_like(r), np.empty_like(v)
-    for i, k in enumerate(kappa):
-        e, wv, wr = etd_weights(h, float(k), order)
-        new_v[..., i, :] = e * v[..., i, :] + sum(c * a[..., i, :] for c, a in zip(wv, accel))
-        new_r[..., i, :] = r[..., i, :] + k * (1.0 - e) * v[..., i, :] + sum(c * a[..., i, :] for c, a in zip(wr, accel))
-    return new_r, new_v
 
 
 def launches(cfg, k: int):
