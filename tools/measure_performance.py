@@ -4,6 +4,7 @@ checkout or another commit's (its interpreter), interleaved so a slow spell of t
 both; and the markdown tables of docs/performance.md from what was measured.
 
     python tools/measure_performance.py run --label NAME=PYTHON [--label NAME=PYTHON ...] [--rounds 3]
+        [--config NAME=TOML] [--bench-row NAME=ROW]   (a label's paper sweep and bench row)
     python tools/measure_performance.py dip-map    # the whole dip map, alone, against data/dip_map.nc
     python tools/measure_performance.py table      # docs/_performance.md from data/performance/*.json
 """
@@ -46,11 +47,13 @@ def _commit(checkout: Path) -> str:
                           text=True).stdout.strip()
 
 
-def _one_round(python: str, tmp: str, k: int) -> dict:
-    """One timed paper sweep, one bench and one profile of a checkout."""
+def _one_round(python: str, tmp: str, k: int, config: str | None = None, profile_run: list | None = None) -> dict:
+    """One timed paper sweep (the preset, or ``config``: a TOML path in the checkout), one bench
+    and one profile (``profile_run``: its --run overrides) of a checkout."""
     checkout = _checkout(python)
+    sweep = [config] if config else ["--preset", "paper"]
     t0 = time.perf_counter()
-    subprocess.run([python, "-m", "hom.sweep", "--preset", "paper", "--out", f"{tmp}/paper{k}.nc", "--quiet"],
+    subprocess.run([python, "-m", "hom.sweep", *sweep, "--out", f"{tmp}/paper{k}.nc", "--quiet"],
                    cwd=checkout, check=True, capture_output=True)
     wall = time.perf_counter() - t0
     benches = {}
@@ -59,25 +62,30 @@ def _one_round(python: str, tmp: str, k: int) -> dict:
         subprocess.run([python, "-m", "hom.bench", "--trajectories", str(n), "--repeats", "5", "--brute-steps", "40",
                         "--no-reference", "--json", str(path)], cwd=checkout, check=True, capture_output=True)
         benches[str(n)] = json.loads(path.read_text())
-    prof = subprocess.run([python, str(PROFILE)], cwd=checkout, check=True, capture_output=True, text=True)
+    extra = [a for item in profile_run or [] for a in ("--run", item)]
+    prof = subprocess.run([python, str(PROFILE), *extra], cwd=checkout, check=True, capture_output=True, text=True)
     return {"paper_wall_s": wall, "benches": benches,
             "profile": [line for line in prof.stdout.splitlines() if line.startswith(("preset", "|"))]}
 
 
-def measure(pythons: dict, rounds: int) -> dict:
-    """Every checkout measured round after round, interleaved, so a slow spell hits all alike."""
-    out = {}
+def measure(pythons: dict, rounds: int, configs: dict | None = None, bench_rows: dict | None = None) -> dict:
+    """Every checkout measured round after round, interleaved, so a slow spell hits all alike;
+    ``configs`` and ``bench_rows`` by label: the paper sweep's config and the bench row that is
+    the label's path (default: the preset, and gauss or tiered)."""
+    configs, bench_rows, out = configs or {}, bench_rows or {}, {}
     for label, python in pythons.items():
         checkout = _checkout(python)
         out[label] = {"python": python, "checkout": str(checkout), "cpu": _cpu(), "commit": _commit(checkout),
-                      "rounds": []}
+                      "paper_config": configs.get(label), "bench_row": bench_rows.get(label), "rounds": []}
     with tempfile.TemporaryDirectory() as tmp:
         for label, python in pythons.items():  # compile each checkout's kernels outside the clock
             subprocess.run([python, "-m", "hom.sweep", "--preset", "tiny", "--out", f"{tmp}/warm-{len(label)}.nc",
                             "--quiet"], cwd=_checkout(python), check=True, capture_output=True)
         for k in range(rounds):
             for label, python in pythons.items():
-                out[label]["rounds"].append(_one_round(python, tmp, k))
+                row = bench_rows.get(label)
+                profile_run = ["integrator=etd5", "dt=0.125"] if row == "etd5" else None
+                out[label]["rounds"].append(_one_round(python, tmp, k, configs.get(label), profile_run))
     return out
 
 
@@ -85,8 +93,8 @@ def _median_range(values) -> str:
     return f"{statistics.median(values):.1f} ({min(values):.1f}–{max(values):.1f})"
 
 
-def _bench_path(rows: dict) -> str:
-    return "gauss" if "gauss" in rows else "tiered"
+def _bench_path(rows: dict, row: str | None = None) -> str:
+    return row or ("gauss" if "gauss" in rows else "tiered")
 
 
 def measure_dip_map(python: str) -> dict:
@@ -138,17 +146,20 @@ def table() -> str:
         cells = [label, r["commit"], str(len(r["rounds"])), _median_range([x["paper_wall_s"] for x in r["rounds"]])]
         for n in BENCH_BATCHES:
             rows = [x["benches"][str(n)]["rows"] for x in r["rounds"]]
-            path = _bench_path(rows[0])
+            path = _bench_path(rows[0], r.get("bench_row"))
             cells.append(_median_range([x[path]["trajectories_per_s_t250"] for x in rows]) + f" ({path})")
         rows = [x["benches"][str(BENCH_BATCHES[-1])]["rows"] for x in r["rounds"]]
-        path = _bench_path(rows[0])
+        path = _bench_path(rows[0], r.get("bench_row"))
         cells += [f"{rows[0][path]['terms_per_traj_step']:.0f}", f"{statistics.median([x[path]['ns_per_term'] for x in rows]):.2f}"]
         lines.append("| " + " | ".join(cells) + " |")
-    if len(runs) == 2:
-        (a, ra), (b, rb) = sorted(runs.items(), key=lambda kv: "gauss" not in kv[0])
-        ratio = [a + " / " + b, "", "", f"{statistics.median([x['paper_wall_s'] for x in rb['rounds']]) / statistics.median([x['paper_wall_s'] for x in ra['rounds']]):.2f}x faster"]
+    base = next((label for label in runs if "19ccc22" in label), None)
+    for a, ra in runs.items():  # each checkout against the baseline (the tiers of 19ccc22)
+        if base is None or a == base:
+            continue
+        rb = runs[base]
+        ratio = [a + " / " + base, "", "", f"{statistics.median([x['paper_wall_s'] for x in rb['rounds']]) / statistics.median([x['paper_wall_s'] for x in ra['rounds']]):.2f}x faster"]
         for n in BENCH_BATCHES:
-            speed = [statistics.median([x["benches"][str(n)]["rows"][_bench_path(x["benches"][str(n)]["rows"])]["trajectories_per_s_t250"]
+            speed = [statistics.median([x["benches"][str(n)]["rows"][_bench_path(x["benches"][str(n)]["rows"], rr.get("bench_row"))]["trajectories_per_s_t250"]
                               for x in rr["rounds"]]) for rr in (ra, rb)]
             ratio.append(f"{speed[0] / speed[1]:.2f}x")
         lines.append("| " + " | ".join(ratio + ["", ""]) + " |")
@@ -169,6 +180,10 @@ def main():
     run.add_argument("--label", action="append", required=True, metavar="NAME=PYTHON",
                      help="a checkout's name and its venv's python (NAME alone: this one's)")
     run.add_argument("--rounds", type=int, default=3)
+    run.add_argument("--config", action="append", default=[], metavar="NAME=TOML",
+                     help="that label's paper sweep: this config (a path in its checkout) instead of the preset")
+    run.add_argument("--bench-row", action="append", default=[], metavar="NAME=ROW",
+                     help="that label's row of hom bench (default: gauss, or tiered where there is none)")
     dip = sub.add_parser("dip-map", help="time the whole dip map alone and compare it with data/dip_map.nc")
     dip.add_argument("--python", default=sys.executable, help="the checkout's venv python (default: this one)")
     sub.add_parser("table", help="write docs/_performance.md")
@@ -176,7 +191,9 @@ def main():
     if args.what == "run":
         OUT.mkdir(parents=True, exist_ok=True)
         pythons = dict(item.split("=", 1) if "=" in item else (item, sys.executable) for item in args.label)
-        for label, result in measure(pythons, args.rounds).items():
+        configs = dict(item.split("=", 1) for item in args.config)
+        bench_rows = dict(item.split("=", 1) for item in args.bench_row)
+        for label, result in measure(pythons, args.rounds, configs, bench_rows).items():
             (OUT / f"{label}.json").write_text(json.dumps(result, indent=1))
             print(f"wrote {OUT / (label + '.json')}")
     elif args.what == "dip-map":

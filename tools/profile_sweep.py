@@ -2,7 +2,7 @@
 counted once), its time split into the kernels, the records (copies out of the ensemble and the
 trajectory records), the early stop, the classifier, the store and the rest.
 
-    python tools/profile_sweep.py [--preset point_D] [--realisations 20] [--threads 1]
+    python tools/profile_sweep.py [--preset point_D] [--realisations 20] [--threads 1] [--run integrator=etd5 ...]
 
 It imports only hom's public entry points, so the same file profiles an older commit too
 (run it with that commit's environment).
@@ -41,11 +41,20 @@ def main():
     ap.add_argument("--preset", default="point_D")
     ap.add_argument("--realisations", type=int, default=20)
     ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--run", action="append", default=[], metavar="KEY=VALUE",
+                    help="a [run] setting of the profiled sweep, e.g. integrator=etd5 (numbers as numbers)")
     args = ap.parse_args()
     from hom.config import load_preset
     from hom import runner
 
-    cfg = load_preset(args.preset).with_overrides(run={"realisations": args.realisations})
+    run = {"realisations": args.realisations}
+    for item in args.run:
+        key, value = item.split("=", 1)
+        try:
+            run[key] = float(value)
+        except ValueError:
+            run[key] = value
+    cfg = load_preset(args.preset).with_overrides(run=run)
     out = Path(tempfile.mkdtemp()) / "profile.nc"
     runner.run_sweep(cfg.with_overrides(run={"realisations": 1}), out.with_name("warm.nc"), progress=False,
                      threads=args.threads)  # compiles the kernels outside the profile
@@ -59,7 +68,8 @@ def main():
         piece = piece_of(key)
         totals[piece] = totals.get(piece, 0.0) + tottime
     profiled = sum(totals.values())
-    print(f"preset {args.preset}, {args.realisations} realisations, {args.threads} thread(s): wall {wall:.2f} s "
+    settings = "".join(f", {item}" for item in args.run)
+    print(f"preset {args.preset}{settings}, {args.realisations} realisations, {args.threads} thread(s): wall {wall:.2f} s "
           f"(under cProfile)")
     print("| piece | s | share |\n|---|---|---|")
     for piece in ("kernels", "records", "early stop", "classifier", "store", "rest"):
