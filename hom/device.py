@@ -61,7 +61,7 @@ def device_summary(device: str, threads: int | None = None) -> str:
 
 
 def init_warp(device: str = "cpu") -> None:
-    """Initialise Warp and compile the walker kernels once, in the calling (main) thread."""
+    """Initialise Warp and compile the stepping kernels (walker, multistep) once, in the calling (main) thread."""
     with _INIT_LOCK:
         if device in _LOADED:
             return
@@ -75,7 +75,7 @@ def init_warp(device: str = "cpu") -> None:
             wp.init()
         global CUDA_DRIVER_MISSING
         CUDA_DRIVER_MISSING = CUDA_DRIVER_MISSING or bool(seen)
-        from hom.kernels import walker
+        from hom.kernels import multistep, walker
 
         try:
             wp.get_device(device)
@@ -83,6 +83,7 @@ def init_warp(device: str = "cpu") -> None:
             raise ParameterError(f"device = {device!r} is not available here; allowed: "
                                  + ", ".join(str(d) for d in wp.get_devices())) from None
         wp.load_module(walker, device=device)
+        wp.load_module(multistep, device=device)
         _LOADED.add(device)
 
 

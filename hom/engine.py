@@ -14,6 +14,7 @@ import warp as wp
 from hom.classify import UNBOUND_SEPARATION
 from hom.device import init_warp
 from hom.errors import ParameterError
+from hom.kernels import multistep as multistep_kernels
 from hom.kernels import walker
 from hom.multistep import etd_tables, ou_increments
 from hom.numerics import ETD_DEPTH, SHARED_GUARD, SPEED_LIMIT_FACTOR, Numerics
@@ -170,7 +171,7 @@ class Ensemble:
         self._beta = wp.array(np.array([self.droplets.beta[i][i] for i in range(n_drop)], dtype=np.float64),
                               dtype=wp.float64, device=dev)
         if numerics.integrator == "etd5":
-            self._kernel = walker.advance_etd
+            self._kernel = multistep_kernels.advance_etd
             # the past forces / kappa of the multistep scheme, and how many of them are known
             self.accel = wp.zeros((n_traj, n_drop, ETD_DEPTH), dtype=wp.vec2d, device=dev)
             self.known = wp.zeros(n_traj, dtype=int, device=dev)

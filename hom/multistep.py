@@ -1,5 +1,5 @@
 """Exponential Adams-Bashforth steps for kappa r'' + r' = F (docs/model.md section 5.2), Warp-free:
-the weights the kernels read (hom.kernels.walker.advance_etd) and the same step in numpy.
+the weights the kernels read (hom.kernels.multistep.advance_etd) and the same step in numpy.
 
 Over a step [t_n, t_n + h] the drag is integrated exactly and a = F / kappa is the polynomial
 through its values at t_n, t_n - h, ..., t_n - (p - 1) h, so the step is exact for a force

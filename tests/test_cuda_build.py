@@ -6,7 +6,7 @@ import pytest
 import warp as wp
 
 from hom.device import init_warp
-from hom.kernels import probe, walker
+from hom.kernels import multistep, probe, walker
 
 #: Compute capability of the CUDA card the build targets (an NVIDIA H100).
 CUDA_ARCH = 90
@@ -18,7 +18,7 @@ def _cuda_arch_available() -> bool:
 
 
 @pytest.mark.skipif(not _cuda_arch_available(), reason="this Warp build has no NVRTC for sm_90")
-@pytest.mark.parametrize("module", [walker, probe], ids=lambda m: m.__name__.rsplit(".", 1)[-1])
+@pytest.mark.parametrize("module", [walker, multistep, probe], ids=lambda m: m.__name__.rsplit(".", 1)[-1])
 def test_kernel_module_compiles_to_a_cuda_binary(module):
     paths = wp.compile_aot_module(module, arch=CUDA_ARCH, use_ptx=False)
     assert len(paths) == 1 and paths[0].stat().st_size > 0
