@@ -22,6 +22,7 @@ coarsely too). Prints a Markdown table: the median and largest position error [1
 trajectories x droplets at each point, scheme and dt.
 
     python tools/step_order.py                  # t = 20; dt 1/16, 1/8, 1/4; orders 3, 4, 5
+    python tools/step_order.py --preset dip_map --points "C=0.33 d=0.60 beta=25.00" --dts 0.015625 0.0625 0.125
 """
 
 import argparse
@@ -101,24 +102,33 @@ def main(argv=None):
     ap.add_argument("--t-end", type=float, default=20.0, help="how long to step each point [T_F M_e]")
     ap.add_argument("--dts", type=float, nargs="+", default=[1 / 16, 1 / 8, 1 / 4], help="time steps tried")
     ap.add_argument("--orders", type=int, nargs="+", default=[3, 4, 5], help="orders of the Adams-Bashforth schemes")
+    ap.add_argument("--preset", default="paper", help="the preset whose points (parameters, history rule) are stepped")
+    ap.add_argument("--points", nargs="+", default=None, metavar="NAME", help="only these of its points (default: all)")
     args = ap.parse_args(argv)
     print("| point | dt | Heun | " + " | ".join(f"ETD-AB{order}" for order in args.orders) + " |")
     print("|---|---|---|" + "---|" * len(args.orders))
-    cfg = load_preset("paper")
+    cfg = load_preset(args.preset)
     top, t = max(args.orders), args.t_end
+    names = [point["name"] for point in cfg.points]
+    for name in args.points or []:
+        if name not in names:
+            ap.error(f"--points: {name!r} is not a point of the {args.preset} preset")
     for k, point in enumerate(cfg.points):
+        if args.points and point["name"] not in args.points:
+            continue
         p, pos, vel = launches(cfg, k)
         numerics = run_numerics(cfg, k)
+        label = point["name"] if args.preset == "paper" else f"{point['name']} (κ = {min(point['droplet_kappa']):.3f})"
         states = reference(p, pos, vel, numerics, [t] + starts(args.dts + [2 * REFERENCE_DT], top), top)
         ref = states[t][0]
         for dt in args.dts:
             at = dataclasses.replace(numerics, dt=dt)
             cells = [cell(heun(p, pos, vel, at, [t])[t][0], ref)]
             cells += [cell(etd_ab(p, pos, vel, at, [t], states, order)[t][0], ref) for order in args.orders]
-            print(f"| {point['name']} | 1/{round(1 / dt)} | " + " | ".join(cells) + " |", flush=True)
+            print(f"| {label} | 1/{round(1 / dt)} | " + " | ".join(cells) + " |", flush=True)
         at = dataclasses.replace(numerics, dt=2 * REFERENCE_DT)  # how far the reference has converged
         check = cell(etd_ab(p, pos, vel, at, [t], states, top)[t][0], ref)
-        print(f"| {point['name']} | 1/{round(1 / at.dt)} | | " + " | " * (len(args.orders) - 1) + check + " |")
+        print(f"| {label} | 1/{round(1 / at.dt)} | | " + " | " * (len(args.orders) - 1) + check + " |")
 
 
 if __name__ == "__main__":
