@@ -18,7 +18,9 @@ import hom.analysis as analysis
 ROOT = pathlib.Path(__import__("os").environ.get("HOM_DATA", pathlib.Path(__file__).resolve().parents[1] / "data")) / "convergence"
 COMPARISONS = [("tol 2e-7 -> 1e-6", "tol2e-7", "tol1e-6"), ("tol 2e-7 -> 1e-5", "tol2e-7", "tol1e-5"),
                ("tol 2e-7 -> 1e-4", "tol2e-7", "tol1e-4"), ("dt 1/16 -> 1/32 (tol 1e-4)", "tol1e-4", "dt32")]
-CORNER = [("dt 1/16 -> 1/32", "corner_base", "corner_dt32"), ("tol 1e-4 -> 1e-6", "corner_base", "corner_tol1e-6")]
+CORNER = [("dt 1/16 -> 1/32", "corner_base", "corner_dt32"), ("tol 1e-4 -> 1e-6", "corner_base", "corner_tol1e-6"),
+          ("Heun 1/16 -> etd5 1/16", "corner_base", "corner_etd16"), ("etd5 1/8 -> Heun 1/32", "corner_etd8", "corner_dt32"),
+          ("etd5 1/8 -> etd5 1/16", "corner_etd8", "corner_etd16")]
 #: The paper preset (points A-F, 90 realisations) with Heun's steps at 1/16 and 1/32 and the etd5
 #: scheme at 1/8 and 1/16: each coarse run against each fine one.
 PAPER = [("Heun 1/16 -> Heun 1/32", "paper_heun16", "paper_heun32"), ("etd5 1/8 -> Heun 1/32", "paper_etd8", "paper_heun32"),
