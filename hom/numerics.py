@@ -51,6 +51,10 @@ ETD_DT = 1.0 / 8.0
 #: The lightest droplet (kappa [T_F M_e], point F) at which that comparison was made; the kappa / 5
 #: rule below is Heun's, and lighter droplets are not yet checked for etd5.
 ETD_CHECKED_KAPPA = 0.358
+#: The etd5 step rule proposed from the trajectory checks at six of the dip map's points
+#: (docs/performance.md, kappa 0.145-1.753): ETD_DT halved until dt <= this x kappa (step_for);
+#: the class-level check is tools/dip_map_convergence.py --bias --integrator etd5.
+ETD_MAX_DT_PER_KAPPA = 0.37
 #: [1/k_F] The shared predictor sums afresh where the position moved farther than this from the
 #: corrector's prediction (its error is second order in that distance).
 SHARED_GUARD = 0.05
@@ -172,13 +176,14 @@ def bessel_cubics(spacing: float = BESSEL_TABLE_SPACING, x_max: float = BESSEL_T
     return out
 
 
-def step_for(kappa: float, dt: float = DEFAULT_DT) -> float:
+def step_for(kappa: float, dt: float = DEFAULT_DT, *, per_kappa: float = MAX_DT_PER_KAPPA) -> float:
     """The time step for a droplet of relaxation time kappa [T_F M_e]: dt halved until it is at
-    most MAX_DT_PER_KAPPA * kappa (dt itself where it already is), so every coarser step is a
-    whole multiple of it."""
+    most per_kappa * kappa (dt itself where it already is), so every coarser step is a whole
+    multiple of it. The default is Heun's rule; the etd5 scheme's proposed one is
+    ``step_for(kappa, ETD_DT, per_kappa=ETD_MAX_DT_PER_KAPPA)``."""
     if not (math.isfinite(kappa) and kappa > 0):
         raise ParameterError(f"kappa = {kappa!r} is out of range; allowed (0, inf)")
-    while dt > MAX_DT_PER_KAPPA * kappa * (1 + 1e-12):
+    while dt > per_kappa * kappa * (1 + 1e-12):
         dt /= 2.0
     return dt
 

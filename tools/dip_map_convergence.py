@@ -25,6 +25,9 @@ class: the issue's 2 sigma, with the errors the two probabilities have at the ma
 realisations (sigma_30: their Wilson half-widths; hom.analysis.paired_shift). The bound is then
 at least ~3.4 paired standard errors. A point that fails has its step halved in the preset.
 Exits 1 if any point fails. --bias-at NAME ... applies the same rule at other points of the map.
+With --integrator etd5 the rule checks the etd5 scheme at its proposed step rule (ETD_DT halved
+until dt <= ETD_MAX_DT_PER_KAPPA kappa) against itself at half the step and tol = 1e-6
+(data/convergence/dip_map_corners_bias_etd5_{map,fine}.nc).
 
 With --step-above R, what a finer step rule would change: the map's points at dt = 1/16 whose
 dt / kappa exceeds R, rerun with the map's seeds and tolerance at dt = 1/32 (only the step
@@ -44,7 +47,7 @@ import numpy as np
 from hom import sweep
 from hom.analysis import compare_sweeps, open_sweep, paired_shift
 from hom.config import load_preset, resolve
-from hom.numerics import DEFAULT_DT
+from hom.numerics import DEFAULT_DT, ETD_DT, ETD_MAX_DT_PER_KAPPA, step_for
 from hom.plan import step_per_kappa
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -95,11 +98,13 @@ def main(argv=None) -> int:
                       help=f"both numerics at {BIAS_REALISATIONS} realisations: the step's effect against the map's 2 sigma")
     mode.add_argument("--bias-at", nargs="+", metavar="NAME",
                       help="the --bias rule at the map's points NAME (data/convergence/dip_map_bias_at_NAME_{map,fine}.nc)")
+    ap.add_argument("--integrator", choices=("etd5",), default=None,
+                    help="with --bias: the etd5 scheme at its proposed step rule (hom.numerics.ETD_MAX_DT_PER_KAPPA)")
     mode.add_argument("--step-above", type=float, default=None, metavar="R",
                       help="rerun the map's points at dt = 1/16 with dt / kappa > R at dt = 1/32")
     args = ap.parse_args(argv)
     if args.bias or args.bias_at:
-        return bias_check(args.map, args.bias_at)
+        return bias_check(args.map, args.bias_at, args.integrator)
     if args.step_above is not None:
         return step_above(args.map, args.step_above, args.out)
     stem = "floor" if args.floor else "seed" if args.other_seed else "fine"
@@ -139,15 +144,27 @@ def refine(raw) -> None:
     raw["run"]["tol"] = FINE_TOL
 
 
-def bias_check(map_path: Path, names: list[str] | None = None) -> int:
+def etd_steps(raw) -> None:
+    """The etd5 scheme with its proposed step rule at every point, in place (--integrator etd5)."""
+    kappas = {p["name"]: min(p["droplet_kappa"]) for p in resolve(copy.deepcopy(raw)).points}
+    raw["run"]["integrator"] = "etd5"
+    for p in raw["points"]:
+        p["dt"] = step_for(kappas[p["name"]], ETD_DT, per_kappa=ETD_MAX_DT_PER_KAPPA)
+
+
+def bias_check(map_path: Path, names: list[str] | None = None, integrator: str | None = None) -> int:
     """The --bias rule (module docstring): both numerics at BIAS_REALISATIONS, paired; at the
-    nine checked points, or at the map's points ``names`` (--bias-at)."""
+    nine checked points, or at the map's points ``names`` (--bias-at); with ``integrator`` =
+    "etd5", that scheme at its proposed step rule against itself at half the step."""
     raw, checked = checked_points(names)
     if names is None:
         stem, where = "dip_map_corners_bias", "the dip map's corners and its step rule's edge"
     else:
         stem = "dip_map_bias_at_" + re.sub(r"[^0-9A-Za-z]+", "_", "_".join(names))
         where = "the dip map at " + "; ".join(checked)
+    if integrator == "etd5":
+        etd_steps(raw)
+        stem, where = stem + "_etd5", where + " with the etd5 scheme at its proposed step"
     map_realisations = int(open_sweep(map_path).sizes["realisation"])
     raw["run"]["realisations"] = BIAS_REALISATIONS
     runs = {}
