@@ -48,12 +48,11 @@ ETD_DEPTH = 4
 #: DEFAULT_DT at every paper point, in the median and the largest error (tools/step_order.py;
 #: docs/performance.md); at 1/4 it is not.
 ETD_DT = 1.0 / 8.0
-#: The lightest droplet (kappa [T_F M_e], point F) at which that comparison was made; the kappa / 5
-#: rule below is Heun's, and lighter droplets are not yet checked for etd5.
-ETD_CHECKED_KAPPA = 0.358
-#: The etd5 step rule proposed from the trajectory checks at six of the dip map's points
-#: (docs/performance.md, kappa 0.145-1.753): ETD_DT halved until dt <= this x kappa (step_for);
-#: the class-level check is tools/dip_map_convergence.py --bias --integrator etd5.
+#: The etd5 step rule: ETD_DT halved until dt <= this x kappa (step_for). Proposed from the
+#: trajectory checks at six of the dip map's points (docs/performance.md, kappa 0.145-1.753) and
+#: passed by the 120-run paired rule at the map's nine checked points (kappa 0.145-1.753;
+#: tools/dip_map_convergence.py --bias --integrator etd5; docs/numerics.md). The kappa / 5 rule
+#: below (MAX_DT_PER_KAPPA) is Heun's.
 ETD_MAX_DT_PER_KAPPA = 0.37
 #: [1/k_F] The shared predictor sums afresh where the position moved farther than this from the
 #: corrector's prediction (its error is second order in that distance).

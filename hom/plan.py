@@ -17,7 +17,7 @@ from hom.config import SweepConfig, point_droplets
 from hom.early_stop import covers
 from hom.errors import ParameterError
 from hom.launch import disk_jitter, hom_launch
-from hom.numerics import ETD_CHECKED_KAPPA, MAX_DT_PER_KAPPA, Numerics
+from hom.numerics import ETD_MAX_DT_PER_KAPPA, MAX_DT_PER_KAPPA, Numerics
 from hom.params import DropletParams, ModelParams
 
 
@@ -133,25 +133,22 @@ def step_per_kappa(point: dict) -> float:
 
 
 def step_notes(cfg: SweepConfig) -> list[str]:
-    """One line naming the points whose time step is coarser than MAX_DT_PER_KAPPA of a
-    droplet's relaxation time kappa, where Heun's step is known to move the classes
-    (docs/numerics.md); with the etd5 scheme (which integrates the drag exactly), one naming the
-    points lighter than any where its step was checked (ETD_CHECKED_KAPPA)."""
-    if cfg.section("run")["integrator"] != "heun":
-        light = [f"{p['name']} (kappa = {min(p['droplet_kappa']):.3f})" for p in cfg.points
-                 if min(p["droplet_kappa"]) < ETD_CHECKED_KAPPA * (1 - 1e-12)]
-        if not light:
-            return []
-        shown = "; ".join(light[:3]) + (f"; and {len(light) - 3} more" if len(light) > 3 else "")
-        return [f"the etd5 step was checked down to kappa = {ETD_CHECKED_KAPPA:g} only; lighter at {len(light)} "
-                f"point(s): {shown}"]
+    """One line naming the points whose time step is coarser than its scheme's rule: Heun's
+    MAX_DT_PER_KAPPA of a droplet's relaxation time kappa, where the step is known to move the
+    classes, or the etd5 scheme's ETD_MAX_DT_PER_KAPPA, the rule its checks passed
+    (docs/numerics.md)."""
+    etd = cfg.section("run")["integrator"] == "etd5"
+    rule, scheme = (ETD_MAX_DT_PER_KAPPA, "the etd5 step rule") if etd else (MAX_DT_PER_KAPPA, "Heun's step rule")
     per_kappa = [(p["name"], step_per_kappa(p)) for p in cfg.points]
-    coarse = [f"{name} (dt = {r:.2f} kappa)" for name, r in per_kappa if r > MAX_DT_PER_KAPPA * (1 + 1e-12)]
+    coarse = [f"{name} (dt = {r:.2f} kappa)" for name, r in per_kappa if r > rule * (1 + 1e-12)]
     if not coarse:
         return []
     shown = "; ".join(coarse[:3]) + (f"; and {len(coarse) - 3} more" if len(coarse) > 3 else "")
-    return [f"time step above {MAX_DT_PER_KAPPA:g} kappa at {len(coarse)} point(s), coarser than where halving it "
-            f"moved the dip map's classes by over 2 sigma (give them a finer dt, e.g. hom.numerics.step_for): {shown}"]
+    why = ("beyond where its checks passed (give them a finer dt: hom.numerics.step_for(kappa, ETD_DT, "
+           "per_kappa=ETD_MAX_DT_PER_KAPPA))" if etd else
+           "coarser than where halving it moved the dip map's classes by over 2 sigma (give them a finer dt, "
+           "e.g. hom.numerics.step_for)")
+    return [f"time step above {rule:g} kappa ({scheme}) at {len(coarse)} point(s), {why}: {shown}"]
 
 
 def early_stop_notes(cfg: SweepConfig) -> list[str]:

@@ -10,7 +10,7 @@ import hom.sweep as sweep
 from hom.analysis import open_sweep
 from hom.config import load_preset, resolve
 from hom.errors import ConfigError, ParameterError
-from hom.numerics import DEFAULT_DT, MAX_DT_PER_KAPPA, step_for
+from hom.numerics import DEFAULT_DT, ETD_DT, ETD_MAX_DT_PER_KAPPA, MAX_DT_PER_KAPPA, step_for
 from hom.plan import record_marks, step_notes
 
 #: C = 0.33, d = 0.6 mm, beta = 25 of the dip map: kappa = 0.145, where dt = 1/16 failed its check.
@@ -54,6 +54,17 @@ def test_coarse_step_gets_a_note_and_the_refined_one_none():
     (note,) = step_notes(coarse)
     assert "1 point(s)" in note and "fast (dt = 0.43 kappa)" in note
     assert step_notes(resolve(_raw([dict(FAST, dt=step_for(coarse.points[0]["kappa"]))]))) == []
+
+
+def test_the_etd5_scheme_has_its_own_step_rule_and_note():
+    kappa = resolve(_raw([FAST])).points[0]["kappa"]
+    assert step_for(kappa, ETD_DT, per_kappa=ETD_MAX_DT_PER_KAPPA) == 1.0 / 32.0  # 1/16 = 0.43 kappa
+    assert step_for(0.36, ETD_DT, per_kappa=ETD_MAX_DT_PER_KAPPA) == ETD_DT  # 1/8 = 0.35 kappa
+    (note,) = step_notes(resolve(_raw([FAST], integrator="etd5", dt=ETD_DT)))
+    assert "etd5" in note and "fast (dt = 0.86 kappa)" in note
+    assert step_notes(resolve(_raw([dict(FAST, dt=1.0 / 32.0)], integrator="etd5", dt=ETD_DT))) == []
+    # Heun's kappa / 5 rule would name that step (0.22 kappa)
+    assert step_notes(resolve(_raw([dict(FAST, dt=1.0 / 32.0)])))
 
 
 def test_record_marks_mark_the_same_times_at_every_step():
