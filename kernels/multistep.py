@@ -10,7 +10,7 @@ import warp as wp
 
 from hom.kernels.quadrature import HistoryQuadrature
 from hom.kernels.sums import history_force, history_push_pair
-from hom.kernels.walker import MODULE_OPTIONS, STATUS_DIVERGED, STATUS_OK, noise_kicks
+from hom.kernels.walker import MODULE_OPTIONS, STATUS_DIVERGED, STATUS_OK, noise_kicks, note_encounter, split_once
 
 wp.set_module_options(MODULE_OPTIONS)
 
@@ -100,22 +100,9 @@ def advance_etd(
             if speed > speed_limit or wp.isnan(speed):
                 bad = 1
         known[b] = wp.min(order, depth)
-        if encounter2 > wp.float64(0.0) and noise_on[b] > n + 1:
-            gap = pos[b, 1] - pos[b, 0]
-            if wp.dot(gap, gap) < encounter2:
-                noise_on[b] = n + 1  # the encounter: noise from the next step on
+        note_encounter(b, n, pos, noise_on, encounter2)
         if bad != 0:
             status[b] = STATUS_DIVERGED
             return
-        if split_halfwidth > wp.float64(0.0):
-            for i in range(n_drop):
-                x = pos[b, i][0]
-                if split_done[b, i] == 0 and wp.abs(x) < split_halfwidth:
-                    split_done[b, i] = 1
-                    if split_flip[b, i] != 0:
-                        v = vel[b, i]
-                        vel[b, i] = wp.vec2d(-v[0], v[1])
-                        known[b] = 0  # the force's past no longer continues into its future
-                        for k in range(cap):
-                            p = hist[b, i, k]
-                            hist[b, i, k] = wp.vec2d(x + x - p[0], p[1])
+        if split_once(b, pos, vel, hist, split_flip, split_done, split_halfwidth) != 0:
+            known[b] = 0  # the force's past no longer continues into its future

@@ -112,6 +112,40 @@ def noise_draws(keys: wp.array(dtype=int), n_steps: int, n_drop: int, out: wp.ar
 
 
 @wp.func
+def note_encounter(b: int, n: int, pos: wp.array2d(dtype=wp.vec2d), noise_on: wp.array(dtype=int),
+                   encounter2: wp.float64):
+    """With encounter2 > 0, the noise's onset: the step after the droplets first come within
+    sqrt(encounter2) of each other (noise_on[b] is set then)."""
+    if encounter2 > wp.float64(0.0) and noise_on[b] > n + 1:
+        gap = pos[b, 1] - pos[b, 0]
+        if wp.dot(gap, gap) < encounter2:
+            noise_on[b] = n + 1  # the encounter: noise from the next step on
+
+
+@wp.func
+def split_once(b: int, pos: wp.array2d(dtype=wp.vec2d), vel: wp.array2d(dtype=wp.vec2d),
+               hist: wp.array3d(dtype=wp.vec2d), split_flip: wp.array2d(dtype=int),
+               split_done: wp.array2d(dtype=int), split_halfwidth: wp.float64) -> int:
+    """The ad hoc beam splitter, once per droplet on entering |x| < split_halfwidth: a droplet
+    whose split_flip is set has its velocity's x and its stored past mirrored about the vertical
+    line through it. Returns 1 where a past was mirrored (the callers' kept sums are then stale)."""
+    mirrored = int(0)
+    if split_halfwidth > wp.float64(0.0):
+        for i in range(pos.shape[1]):
+            x = pos[b, i][0]
+            if split_done[b, i] == 0 and wp.abs(x) < split_halfwidth:
+                split_done[b, i] = 1
+                if split_flip[b, i] != 0:
+                    v = vel[b, i]
+                    vel[b, i] = wp.vec2d(-v[0], v[1])
+                    mirrored = 1
+                    for k in range(hist.shape[2]):
+                        p = hist[b, i, k]
+                        hist[b, i, k] = wp.vec2d(x + x - p[0], p[1])
+    return mirrored
+
+
+@wp.func
 def predictor_push(b: int, i: int, r: wp.vec2d, hist: wp.array3d(dtype=wp.vec2d), n: int, q: HistoryQuadrature,
                    shared: int, far_sum: wp.array2d(dtype=wp.vec2d), far_jac: wp.array2d(dtype=wp.mat22d),
                    far_at: wp.array2d(dtype=wp.vec2d), guard: wp.float64) -> wp.vec2d:
@@ -237,26 +271,12 @@ def advance_heun(
             if speed > speed_limit or wp.isnan(speed):
                 bad = 1
         far_valid[b] = share
-        if encounter2 > wp.float64(0.0) and noise_on[b] > n + 1:
-            gap = pos[b, 1] - pos[b, 0]
-            if wp.dot(gap, gap) < encounter2:
-                noise_on[b] = n + 1  # the encounter: noise from the next step on
+        note_encounter(b, n, pos, noise_on, encounter2)
         if bad != 0:
             status[b] = STATUS_DIVERGED
             return
-        if split_halfwidth > wp.float64(0.0):
-            for i in range(n_drop):
-                x = pos[b, i][0]
-                if split_done[b, i] == 0 and wp.abs(x) < split_halfwidth:
-                    split_done[b, i] = 1
-                    if split_flip[b, i] != 0:
-                        v = vel[b, i]
-                        vel[b, i] = wp.vec2d(-v[0], v[1])
-                        far_valid[b] = 0  # the far nodes' past is about to move
-                        # mirror the stored past about the vertical line through the droplet
-                        for k in range(cap):
-                            p = hist[b, i, k]
-                            hist[b, i, k] = wp.vec2d(x + x - p[0], p[1])
+        if split_once(b, pos, vel, hist, split_flip, split_done, split_halfwidth) != 0:
+            far_valid[b] = 0  # the far nodes' past has moved
 
 
 @wp.kernel

@@ -1,7 +1,7 @@
 """The order-5 exponential Adams-Bashforth steps (hom.multistep, run.integrator = "etd5") against
-independent truth: scipy's quadrature of the drag equation, the closed-form free walker, the
-Ornstein-Uhlenbeck closed form for a droplet without a wave, and the same scheme driven from
-numpy through the engine's force evaluation."""
+independent truth: scipy's quadrature of the drag equation, the closed-form free walker, and the
+same scheme driven from numpy through the engine's force evaluation (the Ornstein-Uhlenbeck
+closed form for a droplet without a wave: tests/test_noise.py)."""
 
 import math
 
@@ -130,26 +130,6 @@ def test_free_walker_relaxes_to_V():
     ens = Ensemble(p, np.zeros((1, 1, 2)), np.array([[[0.7 * p.speed, 0.0]]]), numerics=ETD)
     ens.advance(480)  # t = 60
     assert np.hypot(*ens.state()[1][0, 0]) == pytest.approx(p.speed, rel=1e-3)
-
-
-def test_a_droplet_without_a_wave_diffuses_as_ornstein_uhlenbeck():
-    """kappa r'' + r' = eta from rest, at a step of kappa / 4 (the increments are exact for any
-    step): <x^2> = 2 eps [t - kappa (1 - e^(-t/kappa))] - eps kappa (1 - e^(-t/kappa))^2 per
-    component, and <v^2> = eps / kappa (1 - e^(-2t/kappa))."""
-    kappa, eps, t, n = 0.5, 0.1, 5.0, 3000
-    p = ModelParams(kappa=kappa, beta=1e-12, alpha_hat=0.0, memory=10.0)
-    ens = Ensemble(p, np.zeros((n, 1, 2)), np.zeros((n, 1, 2)), numerics=ETD, noise=eps,
-                   noise_key=np.arange(n) * 7919 + 3)
-    ens.advance(int(t / ETD.dt))
-    pos, vel, _ = ens.state()
-    decay = 1.0 - math.exp(-t / kappa)
-    msd = 2 * eps * (t - kappa * decay) - eps * kappa * decay ** 2
-    x2 = pos[:, 0, :].ravel() ** 2
-    assert x2.mean() == pytest.approx(msd, abs=4 * x2.std() / math.sqrt(x2.size))
-    v2 = vel[:, 0, :].ravel() ** 2
-    assert v2.mean() == pytest.approx(eps / kappa * (1 - math.exp(-2 * t / kappa)), abs=4 * v2.std() / math.sqrt(v2.size))
-    xv = (pos[:, 0, :] * vel[:, 0, :]).ravel()  # d<x^2>/dt / 2 = <x v>
-    assert xv.mean() == pytest.approx(eps * decay ** 2, abs=4 * xv.std() / math.sqrt(xv.size))
 
 
 def test_a_noisy_pair_steps_as_the_scheme_driven_from_numpy(point_c):

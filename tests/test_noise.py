@@ -23,14 +23,18 @@ def _draws(keys, n_steps, n_drop):
     return out.numpy()
 
 
-def test_a_droplet_without_a_wave_diffuses_as_ornstein_uhlenbeck():
+@pytest.mark.parametrize("numerics", [Numerics(dt=1 / 32), Numerics(dt=1 / 8, integrator="etd5")],
+                         ids=["heun", "etd5"])
+def test_a_droplet_without_a_wave_diffuses_as_ornstein_uhlenbeck(numerics):
     """kappa r'' + r' = eta from rest: <x^2> = 2 eps [t - kappa (1 - e^(-t/kappa))]
-    - eps kappa (1 - e^(-t/kappa))^2 per component, and <v^2> -> eps / kappa."""
+    - eps kappa (1 - e^(-t/kappa))^2 per component, <v^2> -> eps / kappa and <x v> = eps (1 -
+    e^(-t/kappa))^2 (half the rate of <x^2>); the etd5 scheme's increments are exact at its step
+    of kappa / 4."""
     kappa, eps, t, n = 0.5, 0.1, 5.0, 3000
     p = ModelParams(kappa=kappa, beta=1e-12, alpha_hat=0.0, memory=10.0)
-    ens = Ensemble(p, np.zeros((n, 1, 2)), np.zeros((n, 1, 2)), numerics=Numerics(dt=1 / 32), noise=eps,
+    ens = Ensemble(p, np.zeros((n, 1, 2)), np.zeros((n, 1, 2)), numerics=numerics, noise=eps,
                    noise_key=np.arange(n) * 7919 + 3)
-    ens.advance(int(t * 32))
+    ens.advance(int(round(t / numerics.dt)))
     pos, vel, _ = ens.state()
     decay = 1.0 - math.exp(-t / kappa)
     msd = 2 * eps * (t - kappa * decay) - eps * kappa * decay ** 2
@@ -38,6 +42,8 @@ def test_a_droplet_without_a_wave_diffuses_as_ornstein_uhlenbeck():
     assert x2.mean() == pytest.approx(msd, abs=4 * x2.std() / math.sqrt(x2.size))
     v2 = vel[:, 0, :].ravel() ** 2
     assert v2.mean() == pytest.approx(eps / kappa * (1 - math.exp(-2 * t / kappa)), abs=4 * v2.std() / math.sqrt(v2.size))
+    xv = (pos[:, 0, :] * vel[:, 0, :]).ravel()
+    assert xv.mean() == pytest.approx(eps * decay ** 2, abs=4 * xv.std() / math.sqrt(xv.size))
 
 
 def test_noise_draws_are_standard_normal_and_independent():
