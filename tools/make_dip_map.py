@@ -9,6 +9,10 @@ Points whose droplet relaxes faster than 5 steps of 1/16 (kappa < 0.3125) get th
 hom.numerics.step_for: the map's paired checks failed at dt = 0.43 and 0.248 kappa.
 
     python tools/make_dip_map.py
+    python tools/make_dip_map.py --integrator etd5 --out FILE   # the same map for the etd5 scheme
+
+With --integrator etd5 the map is written for the order-5 scheme instead (run.integrator =
+"etd5", run.dt = 1/8, and each point's step from its own rule, hom.numerics.ETD_MAX_DT_PER_KAPPA).
 """
 
 import argparse
@@ -19,7 +23,7 @@ import pathlib
 import numpy as np
 
 from hom.paper import PAPER_POINTS
-from hom.numerics import DEFAULT_DT, MAX_DT_PER_KAPPA, step_for
+from hom.numerics import DEFAULT_DT, ETD_DT, ETD_MAX_DT_PER_KAPPA, MAX_DT_PER_KAPPA, step_for
 from hom.params import CALIBRATED_A_A, from_bath
 
 PRESET = pathlib.Path(__file__).resolve().parents[1] / "data" / "presets" / "dip_map.toml"
@@ -38,21 +42,27 @@ def gamma_for_beta(diameter, drag, beta):
     return 1.0 - (1.0 - g0) * math.sqrt(b0 / beta)
 
 
-def step_lines(diameter, gamma, drag, a_A=CALIBRATED_A_A) -> list[str]:
+#: (run.dt, dt / kappa rule) of each scheme
+RULES = {"heun": (DEFAULT_DT, MAX_DT_PER_KAPPA), "etd5": (ETD_DT, ETD_MAX_DT_PER_KAPPA)}
+
+
+def step_lines(diameter, gamma, drag, a_A=CALIBRATED_A_A, integrator="heun") -> list[str]:
     """A point's ``dt = ...`` line where hom.numerics.step_for gives it a finer step than
     run.dt (none elsewhere); gamma as the preset writes it, so the step is the written point's."""
-    dt = step_for(from_bath(diameter_mm=diameter, gamma_ratio=gamma, drag=drag, a_A=a_A).params.kappa)
-    return [f"dt = {dt:g}   # 1/{round(1 / dt)}: kappa < {DEFAULT_DT / MAX_DT_PER_KAPPA:g}"] if dt != DEFAULT_DT else []
+    base, rule = RULES[integrator]
+    dt = step_for(from_bath(diameter_mm=diameter, gamma_ratio=gamma, drag=drag, a_A=a_A).params.kappa, base,
+                  per_kappa=rule)
+    return [f"dt = {dt:g}   # 1/{round(1 / dt)}: kappa < {base / rule:g}"] if dt != base else []
 
 
-def point(name, diameter, gamma, drag):
+def point(name, diameter, gamma, drag, integrator="heun"):
     gamma = float(f"{gamma:.6g}")
-    step = step_lines(diameter, gamma, drag)
+    step = step_lines(diameter, gamma, drag, integrator=integrator)
     return ["[[points]]", f'name = "{name}"', f"diameter_mm = {diameter:g}", f"gamma_ratio = {gamma:.6g}",
             f"drag = {drag}", f"a_A = {CALIBRATED_A_A}", 'alpha_model = "growth_rate"', *step, ""]
 
 
-def main():
+def main(integrator: str = "heun", out: pathlib.Path = PRESET):
     betas = np.geomspace(*BETA_RANGE, FORCINGS)
     lines = [f"# {line}" if line else "#" for line in __doc__.strip().splitlines()[:9]]
     lines += ["# Written by tools/make_dip_map.py.", 'title = "hom: the dip map of the bath parameter plane"',
@@ -61,16 +71,23 @@ def main():
         for d in DIAMETERS:
             for beta in betas:
                 g = gamma_for_beta(d, drag, beta)
-                lines += point(f"C={drag} d={d:.2f} beta={beta:.2f}", d, g, drag)
+                lines += point(f"C={drag} d={d:.2f} beta={beta:.2f}", d, g, drag, integrator)
     for letter, drag in PAPER_DRAGS.items():
         pt = PAPER_POINTS[letter]
-        lines += point(letter, pt["diameter_mm"], pt["gamma_ratio"], drag)
+        lines += point(letter, pt["diameter_mm"], pt["gamma_ratio"], drag, integrator)
     lines += ["[tau]", "start = 0.0", "stop = 2.864788975654116   # 18 / 2 pi lambda_F", "count = 19", "",
-              "[run]", "realisations = 30", "t_end = 250.0", "", "[output]", "chunk_size = 30", ""]
-    PRESET.write_text("\n".join(lines))
-    print(f"wrote {PRESET.relative_to(PRESET.parents[2])}: {sum(1 for x in lines if x == '[[points]]')} points")
+              "[run]", "realisations = 30", "t_end = 250.0",
+              *([f'integrator = "{integrator}"', f"dt = {ETD_DT:g}"] if integrator != "heun" else []),
+              "", "[output]", "chunk_size = 30", ""]
+    out.write_text("\n".join(lines))
+    print(f"wrote {out}: {sum(1 for x in lines if x == '[[points]]')} points")
 
 
 if __name__ == "__main__":
-    argparse.ArgumentParser(description=__doc__.strip().splitlines()[0]).parse_args()
-    main()
+    ap = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
+    ap.add_argument("--integrator", choices=tuple(RULES), default="heun", help="the scheme the map is written for")
+    ap.add_argument("--out", type=pathlib.Path, default=None, help=f"where to write it (default: {PRESET.name})")
+    args = ap.parse_args()
+    if args.integrator != "heun" and args.out is None:
+        ap.error("--integrator etd5 needs --out (the shipped preset is Heun's)")
+    main(args.integrator, args.out or PRESET)
