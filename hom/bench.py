@@ -27,9 +27,9 @@ import numpy as np
 from hom.cf import LAMBDA_F
 from hom.device import default_threads, init_warp
 from hom.engine import RING_LAYOUTS, Ensemble, Numerics
-from hom.numerics import ETD_DT
 from hom.errors import HomError
 from hom.launch import hom_launch
+from hom.numerics import ETD_DT
 from hom.paper import PAPER_POINTS
 from hom.params import from_bath
 from hom.reference import ReferenceWalkers
@@ -275,7 +275,6 @@ def run(args: argparse.Namespace) -> int:
     etd = Numerics(dt=args.etd_dt, history=args.history, tol=args.tol, integrator="etd5")
     for label, num in (("brute", dataclasses.replace(numerics, tiers="brute", bessel="exact")),
                        ("tiers", dataclasses.replace(numerics, tiers="auto")), ("gauss", numerics), ("etd5", etd)):
-        bessel = num.bessel
         steps = args.brute_steps if label == "brute" else args.steps
         wall, share, terms, plan = time_engine(p, pos, vel, num, steps=steps, threads=threads,
                                                device=args.device, repeats=args.repeats,
@@ -283,11 +282,11 @@ def run(args: argparse.Namespace) -> int:
         per_traj_step = wall / (steps * args.trajectories)
         traj_per_s = 1.0 / (per_traj_step * t_end / num.dt)
         terms_per_s = terms / per_traj_step
-        ceiling = peak / FLOPS_PER_TERM[bessel]  # terms/s at the peak flop rate
+        ceiling = peak / FLOPS_PER_TERM[num.bessel]  # terms/s at the peak flop rate
         rows[label] = dict(wall_s=wall, kernel_share=share, terms_per_traj_step=terms,
                            traj_step_s=per_traj_step, trajectories_per_s_t250=traj_per_s,
                            trajectories_per_s_per_core=traj_per_s / threads, terms_per_s=terms_per_s,
-                           ns_per_term=1e9 / terms_per_s, ceiling_terms_per_s=ceiling, flops_per_term=FLOPS_PER_TERM[bessel],
+                           ns_per_term=1e9 / terms_per_s, ceiling_terms_per_s=ceiling, flops_per_term=FLOPS_PER_TERM[num.bessel],
                            ceiling_fraction=terms_per_s / ceiling if args.device == "cpu" else None,
                            plan=plan.describe(), dt=num.dt, integrator=num.integrator)
     if not args.no_reference:

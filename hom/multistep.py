@@ -76,11 +76,12 @@ def ou_increments(h: float, kappas) -> np.ndarray:
 def etd_step(r, v, accel: list, h: float, kappa) -> tuple[np.ndarray, np.ndarray]:
     """One step of :func:`etd_weights` in numpy for r, v [..., droplet, 2], with ``accel`` the
     values of a = F / kappa at the last steps, newest first ([..., droplet, 2] each; their
-    count is the order), kappa [droplet]."""
+    count is the order), kappa [droplet]: the weights the kernel reads (:func:`etd_tables`)."""
+    order = len(accel)
+    decay, drift, wv, wr = _tables(float(h), tuple(float(k) for k in np.atleast_1d(kappa)), order)
     new_r, new_v = np.empty_like(r), np.empty_like(v)
-    for i, k in enumerate(np.asarray(kappa, dtype=float)):
-        e, wv, wr = etd_weights(h, float(k), len(accel))
-        new_v[..., i, :] = e * v[..., i, :] + sum(c * a[..., i, :] for c, a in zip(wv, accel))
-        new_r[..., i, :] = (r[..., i, :] + k * (1.0 - e) * v[..., i, :]
-                            + sum(c * a[..., i, :] for c, a in zip(wr, accel)))
+    for i in range(len(decay)):
+        new_v[..., i, :] = decay[i] * v[..., i, :] + sum(c * a[..., i, :] for c, a in zip(wv[i, -1], accel))
+        new_r[..., i, :] = (r[..., i, :] + drift[i] * v[..., i, :]
+                            + sum(c * a[..., i, :] for c, a in zip(wr[i, -1], accel)))
     return new_r, new_v

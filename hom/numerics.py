@@ -54,6 +54,9 @@ ETD_DT = 1.0 / 8.0
 #: tools/dip_map_convergence.py --bias --integrator etd5; docs/numerics.md). The kappa / 5 rule
 #: below (MAX_DT_PER_KAPPA) is Heun's.
 ETD_MAX_DT_PER_KAPPA = 0.37
+#: Each scheme's step rule, (run.dt, largest dt / kappa): a droplet's step is
+#: step_for(kappa, dt, per_kappa=rule).
+STEP_RULES = {"heun": (DEFAULT_DT, MAX_DT_PER_KAPPA), "etd5": (ETD_DT, ETD_MAX_DT_PER_KAPPA)}
 #: [1/k_F] The shared predictor sums afresh where the position moved farther than this from the
 #: corrector's prediction (its error is second order in that distance).
 SHARED_GUARD = 0.05
@@ -178,8 +181,7 @@ def bessel_cubics(spacing: float = BESSEL_TABLE_SPACING, x_max: float = BESSEL_T
 def step_for(kappa: float, dt: float = DEFAULT_DT, *, per_kappa: float = MAX_DT_PER_KAPPA) -> float:
     """The time step for a droplet of relaxation time kappa [T_F M_e]: dt halved until it is at
     most per_kappa * kappa (dt itself where it already is), so every coarser step is a whole
-    multiple of it. The default is Heun's rule; the etd5 scheme's proposed one is
-    ``step_for(kappa, ETD_DT, per_kappa=ETD_MAX_DT_PER_KAPPA)``."""
+    multiple of it. The default is Heun's rule; each scheme's is in STEP_RULES."""
     if not (math.isfinite(kappa) and kappa > 0):
         raise ParameterError(f"kappa = {kappa!r} is out of range; allowed (0, inf)")
     while dt > per_kappa * kappa * (1 + 1e-12):

@@ -17,7 +17,7 @@ from hom.config import SweepConfig, point_droplets
 from hom.early_stop import covers
 from hom.errors import ParameterError
 from hom.launch import disk_jitter, hom_launch
-from hom.numerics import ETD_MAX_DT_PER_KAPPA, MAX_DT_PER_KAPPA, Numerics
+from hom.numerics import STEP_RULES, Numerics
 from hom.params import DropletParams, ModelParams
 
 
@@ -136,9 +136,11 @@ def step_notes(cfg: SweepConfig) -> list[str]:
     """One line naming the points whose time step is coarser than its scheme's rule: Heun's
     MAX_DT_PER_KAPPA of a droplet's relaxation time kappa, where the step is known to move the
     classes, or the etd5 scheme's ETD_MAX_DT_PER_KAPPA, the rule its checks passed
-    (docs/numerics.md)."""
-    etd = cfg.section("run")["integrator"] == "etd5"
-    rule, scheme = (ETD_MAX_DT_PER_KAPPA, "the etd5 step rule") if etd else (MAX_DT_PER_KAPPA, "Heun's step rule")
+    (hom.numerics.STEP_RULES; docs/numerics.md)."""
+    integrator = cfg.section("run")["integrator"]
+    etd = integrator == "etd5"
+    rule = STEP_RULES[integrator][1]
+    scheme = "the etd5 step rule" if etd else "Heun's step rule"
     per_kappa = [(p["name"], step_per_kappa(p)) for p in cfg.points]
     coarse = [f"{name} (dt = {r:.2f} kappa)" for name, r in per_kappa if r > rule * (1 + 1e-12)]
     if not coarse:

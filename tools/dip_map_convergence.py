@@ -47,7 +47,7 @@ import numpy as np
 from hom import sweep
 from hom.analysis import compare_sweeps, open_sweep, paired_shift
 from hom.config import load_preset, resolve
-from hom.numerics import DEFAULT_DT, ETD_DT, ETD_MAX_DT_PER_KAPPA, step_for
+from hom.numerics import DEFAULT_DT, STEP_RULES, step_for
 from hom.plan import step_per_kappa
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -148,8 +148,9 @@ def etd_steps(raw) -> None:
     """The etd5 scheme with its proposed step rule at every point, in place (--integrator etd5)."""
     kappas = {p["name"]: min(p["droplet_kappa"]) for p in resolve(copy.deepcopy(raw)).points}
     raw["run"]["integrator"] = "etd5"
+    base, rule = STEP_RULES["etd5"]
     for p in raw["points"]:
-        p["dt"] = step_for(kappas[p["name"]], ETD_DT, per_kappa=ETD_MAX_DT_PER_KAPPA)
+        p["dt"] = step_for(kappas[p["name"]], base, per_kappa=rule)
 
 
 def bias_check(map_path: Path, names: list[str] | None = None, integrator: str | None = None) -> int:

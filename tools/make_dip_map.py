@@ -23,7 +23,7 @@ import pathlib
 import numpy as np
 
 from hom.paper import PAPER_POINTS
-from hom.numerics import DEFAULT_DT, ETD_DT, ETD_MAX_DT_PER_KAPPA, MAX_DT_PER_KAPPA, step_for
+from hom.numerics import STEP_RULES, step_for
 from hom.params import CALIBRATED_A_A, from_bath
 
 PRESET = pathlib.Path(__file__).resolve().parents[1] / "data" / "presets" / "dip_map.toml"
@@ -42,14 +42,10 @@ def gamma_for_beta(diameter, drag, beta):
     return 1.0 - (1.0 - g0) * math.sqrt(b0 / beta)
 
 
-#: (run.dt, dt / kappa rule) of each scheme
-RULES = {"heun": (DEFAULT_DT, MAX_DT_PER_KAPPA), "etd5": (ETD_DT, ETD_MAX_DT_PER_KAPPA)}
-
-
 def step_lines(diameter, gamma, drag, a_A=CALIBRATED_A_A, integrator="heun") -> list[str]:
     """A point's ``dt = ...`` line where hom.numerics.step_for gives it a finer step than
     run.dt (none elsewhere); gamma as the preset writes it, so the step is the written point's."""
-    base, rule = RULES[integrator]
+    base, rule = STEP_RULES[integrator]
     dt = step_for(from_bath(diameter_mm=diameter, gamma_ratio=gamma, drag=drag, a_A=a_A).params.kappa, base,
                   per_kappa=rule)
     return [f"dt = {dt:g}   # 1/{round(1 / dt)}: kappa < {base / rule:g}"] if dt != base else []
@@ -77,7 +73,7 @@ def main(integrator: str = "heun", out: pathlib.Path = PRESET):
         lines += point(letter, pt["diameter_mm"], pt["gamma_ratio"], drag, integrator)
     lines += ["[tau]", "start = 0.0", "stop = 2.864788975654116   # 18 / 2 pi lambda_F", "count = 19", "",
               "[run]", "realisations = 30", "t_end = 250.0",
-              *([f'integrator = "{integrator}"', f"dt = {ETD_DT:g}"] if integrator != "heun" else []),
+              *([f'integrator = "{integrator}"', f"dt = {STEP_RULES[integrator][0]:g}"] if integrator != "heun" else []),
               "", "[output]", "chunk_size = 30", ""]
     out.write_text("\n".join(lines))
     print(f"wrote {out}: {sum(1 for x in lines if x == '[[points]]')} points")
@@ -85,7 +81,7 @@ def main(integrator: str = "heun", out: pathlib.Path = PRESET):
 
 if __name__ == "__main__":
     ap = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
-    ap.add_argument("--integrator", choices=tuple(RULES), default="heun", help="the scheme the map is written for")
+    ap.add_argument("--integrator", choices=tuple(STEP_RULES), default="heun", help="the scheme the map is written for")
     ap.add_argument("--out", type=pathlib.Path, default=None, help=f"where to write it (default: {PRESET.name})")
     args = ap.parse_args()
     if args.integrator != "heun" and args.out is None:

@@ -47,9 +47,20 @@ def _commit(checkout: Path) -> str:
                           text=True).stdout.strip()
 
 
-def _one_round(python: str, tmp: str, k: int, config: str | None = None, profile_run: list | None = None) -> dict:
+def _run_settings(checkout: Path, config: str | None) -> list[str]:
+    """KEY=VALUE of a config's [run] section, but for its realisations and t_end: what the
+    profile of a label with that config runs with (tools/profile_sweep.py --run)."""
+    if not config:
+        return []
+    import tomllib
+
+    run = tomllib.loads((checkout / config).read_text()).get("run", {})
+    return [f"{key}={value}" for key, value in run.items() if key not in ("realisations", "t_end")]
+
+
+def _one_round(python: str, tmp: str, k: int, config: str | None = None) -> dict:
     """One timed paper sweep (the preset, or ``config``: a TOML path in the checkout), one bench
-    and one profile (``profile_run``: its --run overrides) of a checkout."""
+    and one profile (with the config's [run] settings) of a checkout."""
     checkout = _checkout(python)
     sweep = [config] if config else ["--preset", "paper"]
     t0 = time.perf_counter()
@@ -62,7 +73,7 @@ def _one_round(python: str, tmp: str, k: int, config: str | None = None, profile
         subprocess.run([python, "-m", "hom.bench", "--trajectories", str(n), "--repeats", "5", "--brute-steps", "40",
                         "--no-reference", "--json", str(path)], cwd=checkout, check=True, capture_output=True)
         benches[str(n)] = json.loads(path.read_text())
-    extra = [a for item in profile_run or [] for a in ("--run", item)]
+    extra = [a for item in _run_settings(checkout, config) for a in ("--run", item)]
     prof = subprocess.run([python, str(PROFILE), *extra], cwd=checkout, check=True, capture_output=True, text=True)
     return {"paper_wall_s": wall, "benches": benches,
             "profile": [line for line in prof.stdout.splitlines() if line.startswith(("preset", "|"))]}
@@ -83,9 +94,7 @@ def measure(pythons: dict, rounds: int, configs: dict | None = None, bench_rows:
                             "--quiet"], cwd=_checkout(python), check=True, capture_output=True)
         for k in range(rounds):
             for label, python in pythons.items():
-                row = bench_rows.get(label)
-                profile_run = ["integrator=etd5", "dt=0.125"] if row == "etd5" else None
-                out[label]["rounds"].append(_one_round(python, tmp, k, configs.get(label), profile_run))
+                out[label]["rounds"].append(_one_round(python, tmp, k, configs.get(label)))
     return out
 
 
