@@ -19,7 +19,7 @@ from hom.device import default_threads, init_warp
 from hom.engine import Ensemble
 from hom.errors import ParameterError
 from hom.kernels import status as status_codes
-from hom.numerics import (DEFAULT_BESSEL, DEFAULT_DT, DEFAULT_HISTORY, DEFAULT_INTEGRATOR, DEFAULT_PREDICTOR,
+from hom.numerics import (DEFAULT_BESSEL, DEFAULT_HISTORY, DEFAULT_INTEGRATOR, DEFAULT_PREDICTOR,
                           DEFAULT_TIERS, DEFAULT_TOL, Numerics, record_schedule)
 from hom.params import DropletParams, ModelParams
 
@@ -145,7 +145,7 @@ def simulate(
     velocities,
     *,
     t_end: float,
-    dt: float = DEFAULT_DT,
+    dt: float | None = None,
     history: float = DEFAULT_HISTORY,
     tiers=DEFAULT_TIERS,
     tol: float = DEFAULT_TOL,
@@ -167,7 +167,8 @@ def simulate(
         velocities: the same shape in 1/(k_F T_F M_e); the droplets are already walking
             (straight past at the initial velocity).
         t_end: end time [T_F M_e], a multiple of dt.
-        dt, history, tiers, tol, bessel, predictor, integrator: the numerics (:class:`hom.numerics.Numerics`).
+        dt, history, tiers, tol, bessel, predictor, integrator: the numerics (:class:`hom.numerics.Numerics`;
+            dt None: the integrator's own step).
         record_every: sampling of the returned trajectories [T_F M_e] (default: t = 0 and t_end).
         device, threads: Warp device; CPU threads (default every core).
         split_flip, split_halfwidth: the beam splitter (as :class:`Ensemble`).
@@ -187,11 +188,11 @@ def simulate(
         raise ParameterError("positions and velocities must be finite")
     if not (math.isfinite(t_end) and t_end > 0):
         raise ParameterError(f"t_end = {t_end!r} is out of range; allowed > 0")
-    _, marks = record_schedule(t_end, dt, record_every or t_end)
+    _, marks = record_schedule(t_end, numerics.dt, record_every or t_end)
     pos, vel, status = run_batch(params, positions, velocities, t_end=t_end, numerics=numerics,
                                  marks=marks, device=device, threads=threads,
                                  split_flip=split_flip, split_halfwidth=split_halfwidth, phase=phase)
-    return trajectories_dataset(pos, vel, status, np.array(marks) * dt, params, numerics)
+    return trajectories_dataset(pos, vel, status, np.array(marks) * numerics.dt, params, numerics)
 
 
 def _params_attrs(params) -> dict:

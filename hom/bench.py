@@ -29,7 +29,7 @@ from hom.device import default_threads, init_warp
 from hom.engine import RING_LAYOUTS, Ensemble, Numerics
 from hom.errors import HomError
 from hom.launch import hom_launch
-from hom.numerics import ETD_DT
+from hom.numerics import ETD_DT, HEUN_DT
 from hom.paper import PAPER_POINTS
 from hom.params import from_bath
 from hom.reference import ReferenceWalkers
@@ -220,7 +220,7 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--device", default="cpu", help="Warp device: cpu or cuda:N")
     ap.add_argument("--threads", type=int, default=None, metavar="N",
                     help="CPU threads, each stepping its own shard of the batch (default: every core)")
-    ap.add_argument("--dt", type=float, default=Numerics().dt, help="time step [T_F M_e]")
+    ap.add_argument("--dt", type=float, default=HEUN_DT, help="time step of Heun's rows (brute, tiers, gauss) [T_F M_e]")
     ap.add_argument("--etd-dt", type=float, default=ETD_DT, help="time step of the etd5 row [T_F M_e]")
     ap.add_argument("--history", type=float, default=Numerics().history,
                     help="memory window of the history sum [T_F M_e]")
@@ -258,7 +258,7 @@ def run(args: argparse.Namespace) -> int:
             print(f"hom bench: --{name.replace('_', '-')} = {getattr(args, name)} is out of range; allowed: at least 1",
                   file=sys.stderr)
             return 2
-    numerics = Numerics(dt=args.dt, history=args.history, tol=args.tol)  # bad numerics fail before any output
+    numerics = Numerics(dt=args.dt, history=args.history, tol=args.tol, integrator="heun")  # bad numerics fail first
     init_warp(args.device)  # start-up messages before the table
     p, pos, vel = _launch(args.trajectories)
     t_end = 250.0
@@ -290,7 +290,7 @@ def run(args: argparse.Namespace) -> int:
                            ceiling_fraction=terms_per_s / ceiling if args.device == "cpu" else None,
                            plan=plan.describe(), dt=num.dt, integrator=num.integrator)
     if not args.no_reference:
-        num = Numerics(dt=args.dt, history=args.history)
+        num = Numerics(dt=args.dt, history=args.history, integrator="heun")
         wall = time_reference(p, pos, vel, num, steps=args.reference_steps, repeats=args.repeats)
         ref_traj_step = wall / (args.reference_steps * args.trajectories)
         rows["numpy"] = dict(wall_s=wall, traj_step_s=ref_traj_step,
@@ -320,7 +320,7 @@ def run(args: argparse.Namespace) -> int:
     for label in PATHS:
         print(f"{label} plan: {rows[label]['plan']}")
     if args.scaling:
-        num = Numerics(dt=args.dt, history=args.history)
+        num = numerics  # the Heun rows' numerics
         print(f"{'batch':>7s} {'kernel us / traj-step':>22s} {'traj/s (t=250)':>15s} {'bytes / traj':>13s}")
         results["scaling"] = []
         for n in (100, 1000, 10000):

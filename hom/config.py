@@ -19,6 +19,7 @@ import numpy as np
 from hom import classify
 from hom.cf import LAMBDA_F
 from hom.errors import ConfigError, HomError, ParameterError
+from hom.numerics import default_dt
 from hom.params import DropletParams, ModelParams, droplets_from_bath, from_bath
 from hom.schema import _NUM, DIRECT_KEYS, POINT, SCHEMA, Key, schema_markdown  # noqa: F401
 
@@ -350,6 +351,8 @@ def resolve(raw: dict) -> SweepConfig:
     run, launch, cls, out = data["run"], data["launch"], data["classify"], data["output"]
     if not (run["device"] == "cpu" or run["device"].startswith("cuda")):
         raise ConfigError(f"run.device = {run['device']!r} is not allowed; allowed: cpu, cuda:N")
+    if run["dt"] is None:
+        run["dt"] = default_dt(run["integrator"])
     for point in data["points"]:
         point["dt"] = run["dt"] if point["dt"] is None else point["dt"]
     steps = {"run.dt": run["dt"]}

@@ -17,8 +17,8 @@ from hom.params import ModelParams
 from hom.lagrule import NodeTable, gauss_table
 from hom.quadrature import auto_tiers, history_plan
 
-#: Converged for class probabilities (docs/numerics.md, data/convergence): halving it changes none.
-DEFAULT_DT = 1.0 / 16.0
+#: [T_F M_e] Heun's step: converged for class probabilities (docs/numerics.md, data/convergence).
+HEUN_DT = 1.0 / 16.0
 #: Time step per droplet relaxation time kappa above which a sweep names the point, and below
 #: which :func:`step_for` keeps a point's step. At dt = 0.43 kappa halving the step moved the dip
 #: map's classes by 2.5 sigma; by the paired 120-run rule (docs/beyond.md, "Numerics across the
@@ -40,12 +40,12 @@ DEFAULT_PREDICTOR = "auto"
 PREDICTORS = ("auto", "shared", "full")
 #: Time stepping: "heun" (modified Euler, Heun's predictor-corrector) or "etd5" (exponential
 #: Adams-Bashforth of order 5: the drag exact over a step, one force per step; hom.multistep).
-DEFAULT_INTEGRATOR = "heun"
+DEFAULT_INTEGRATOR = "etd5"
 INTEGRATORS = ("heun", "etd5")
 #: Steps of past forces the "etd5" scheme keeps (its order less one).
 ETD_DEPTH = 4
 #: [T_F M_e] The step at which "etd5" is closer to the converged trajectory than "heun" at
-#: DEFAULT_DT at every paper point, in the median and the largest error (tools/step_order.py;
+#: HEUN_DT at every paper point, in the median and the largest error (tools/step_order.py;
 #: docs/performance.md); at 1/4 it is not.
 ETD_DT = 1.0 / 8.0
 #: The etd5 step rule: ETD_DT halved until dt <= this x kappa (step_for). Proposed from the
@@ -54,9 +54,11 @@ ETD_DT = 1.0 / 8.0
 #: tools/dip_map_convergence.py --bias --integrator etd5; docs/numerics.md). The kappa / 5 rule
 #: below (MAX_DT_PER_KAPPA) is Heun's.
 ETD_MAX_DT_PER_KAPPA = 0.37
-#: Each scheme's step rule, (run.dt, largest dt / kappa): a droplet's step is
-#: step_for(kappa, dt, per_kappa=rule).
-STEP_RULES = {"heun": (DEFAULT_DT, MAX_DT_PER_KAPPA), "etd5": (ETD_DT, ETD_MAX_DT_PER_KAPPA)}
+#: Each scheme's step rule, (its run.dt, largest dt / kappa): a droplet's step is
+#: step_for(kappa, integrator).
+STEP_RULES = {"heun": (HEUN_DT, MAX_DT_PER_KAPPA), "etd5": (ETD_DT, ETD_MAX_DT_PER_KAPPA)}
+#: [T_F M_e] The default scheme's step (run.dt when neither it nor run.integrator is given).
+DEFAULT_DT = STEP_RULES[DEFAULT_INTEGRATOR][0]
 #: [1/k_F] The shared predictor sums afresh where the position moved farther than this from the
 #: corrector's prediction (its error is second order in that distance).
 SHARED_GUARD = 0.05
@@ -86,7 +88,7 @@ BESSEL = ("table", "exact")
 class Numerics:
     """Integration settings.
 
-    dt: time step [T_F M_e]. history: memory window W [T_F M_e] (the most any rule reads).
+    dt: time step [T_F M_e] (None: the scheme's own, :func:`default_dt`). history: memory window W [T_F M_e] (the most any rule reads).
     tiers: "gauss" (Gauss-Legendre panels on fixed lags, hom.lagrule), or a reference rule on
     the step grid: "auto" (Gregory tiers, coarser for older lags, chosen by ``tol``), "brute"
     (every step), or an explicit tuple of (start z [T_F M_e], stride [steps]). tol: target
@@ -97,7 +99,7 @@ class Numerics:
     The brute-force reference is ``Numerics(tiers="brute", bessel="exact")``.
     """
 
-    dt: float = DEFAULT_DT
+    dt: float | None = None
     history: float = DEFAULT_HISTORY
     tiers: str | tuple = DEFAULT_TIERS
     tol: float = DEFAULT_TOL
@@ -106,6 +108,10 @@ class Numerics:
     integrator: str = DEFAULT_INTEGRATOR
 
     def __post_init__(self):
+        if self.integrator not in INTEGRATORS:
+            raise ParameterError(f"integrator = {self.integrator!r} is not allowed; allowed: {', '.join(INTEGRATORS)}")
+        if self.dt is None:
+            object.__setattr__(self, "dt", default_dt(self.integrator))
         lo, hi = DT_RANGE
         if not (math.isfinite(self.dt) and lo < self.dt <= hi):
             raise ParameterError(f"dt = {self.dt!r} is out of range; allowed ({lo:g}, {hi:g}]")
@@ -116,8 +122,6 @@ class Numerics:
             raise ParameterError(f"tiers = {self.tiers!r} is not allowed; allowed: {', '.join(TIERS)}, or (z, stride) pairs")
         if self.predictor not in PREDICTORS:
             raise ParameterError(f"predictor = {self.predictor!r} is not allowed; allowed: {', '.join(PREDICTORS)}")
-        if self.integrator not in INTEGRATORS:
-            raise ParameterError(f"integrator = {self.integrator!r} is not allowed; allowed: {', '.join(INTEGRATORS)}")
         if self.bessel not in BESSEL:
             raise ParameterError(f"bessel = {self.bessel!r} is not allowed; allowed: {', '.join(BESSEL)}")
         lo, hi = TOL_RANGE
@@ -178,10 +182,19 @@ def bessel_cubics(spacing: float = BESSEL_TABLE_SPACING, x_max: float = BESSEL_T
     return out
 
 
-def step_for(kappa: float, dt: float = DEFAULT_DT, *, per_kappa: float = MAX_DT_PER_KAPPA) -> float:
-    """The time step for a droplet of relaxation time kappa [T_F M_e]: dt halved until it is at
-    most per_kappa * kappa (dt itself where it already is), so every coarser step is a whole
-    multiple of it. The default is Heun's rule; each scheme's is in STEP_RULES."""
+def default_dt(integrator: str = DEFAULT_INTEGRATOR) -> float:
+    """[T_F M_e] A scheme's own step (STEP_RULES): run.dt when the config does not give one."""
+    return STEP_RULES[integrator][0]
+
+
+def step_for(kappa: float, integrator: str = DEFAULT_INTEGRATOR, *, dt: float | None = None,
+             per_kappa: float | None = None) -> float:
+    """The time step for a droplet of relaxation time kappa [T_F M_e] by the scheme's rule
+    (STEP_RULES): its step ``dt`` halved until it is at most ``per_kappa`` * kappa (dt itself
+    where it already is), so every coarser step is a whole multiple of it."""
+    base, rule = STEP_RULES[integrator]
+    dt = base if dt is None else dt
+    per_kappa = rule if per_kappa is None else per_kappa
     if not (math.isfinite(kappa) and kappa > 0):
         raise ParameterError(f"kappa = {kappa!r} is out of range; allowed (0, inf)")
     while dt > per_kappa * kappa * (1 + 1e-12):

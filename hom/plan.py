@@ -146,10 +146,9 @@ def step_notes(cfg: SweepConfig) -> list[str]:
     if not coarse:
         return []
     shown = "; ".join(coarse[:3]) + (f"; and {len(coarse) - 3} more" if len(coarse) > 3 else "")
-    why = ("beyond where its checks passed (give them a finer dt: hom.numerics.step_for(kappa, ETD_DT, "
-           "per_kappa=ETD_MAX_DT_PER_KAPPA))" if etd else
-           "coarser than where halving it moved the dip map's classes by over 2 sigma (give them a finer dt, "
-           "e.g. hom.numerics.step_for)")
+    why = ("beyond where its checks passed" if etd else
+           "coarser than where halving it moved the dip map's classes by over 2 sigma")
+    why += f" (give them a finer dt: hom.numerics.step_for(kappa, {integrator!r}))"
     return [f"time step above {rule:g} kappa ({scheme}) at {len(coarse)} point(s), {why}: {shown}"]
 
 

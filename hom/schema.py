@@ -55,8 +55,9 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "realisations": Key(int, launch.REALISATIONS, "", "[1, 1000000]", "jittered launches per (point, tau)",
                             1, 1_000_000),
         "t_end": Key(_NUM, launch.T_END, "T_F M_e", "(0, 100000]", "end of each run", 0.0, 1e5),
-        "dt": Key(_NUM, numerics.DEFAULT_DT, "T_F M_e", _interval(numerics.DT_RANGE, "(]"),
-                  "time step (1/16: converged, see the numerics page)", *numerics.DT_RANGE),
+        "dt": Key(_NUM, None, "T_F M_e", _interval(numerics.DT_RANGE, "(]"),
+                  "time step (default: the scheme's own, " + ", ".join(f"1/{1 / dt:g} for {name}" for name, (dt, _)
+                  in numerics.STEP_RULES.items()) + "; see the numerics page)", *numerics.DT_RANGE),
         "history": Key(_NUM, numerics.DEFAULT_HISTORY, "T_F M_e", _interval(numerics.HISTORY_RANGE, "[]"),
                        "memory window of the history sum", *numerics.HISTORY_RANGE),
         "tiers": Key(str, numerics.DEFAULT_TIERS, "", ", ".join(numerics.TIERS),
@@ -140,7 +141,8 @@ POINT: dict[str, Key] = {
     "d_hat_jitter": Key(_NUM, None, "1", "(0, 1]", "direct points: jitter disk diameter / lambda_F "
                         "(default 0.19)", 0.0, 1.0),
     "dt": Key(_NUM, None, "T_F M_e", _interval(numerics.DT_RANGE, "(]"), _words("dt") + " (default run.dt; "
-              f"a note when it exceeds {numerics.MAX_DT_PER_KAPPA:g} kappa, see the numerics page)", *numerics.DT_RANGE),
+              "a note when it exceeds its scheme's rule, " + ", ".join(
+              f"{rule:g} kappa for {name}" for name, (_, rule) in numerics.STEP_RULES.items()) + "; see the numerics page)", *numerics.DT_RANGE),
 }
 BATH_KEYS = ("d_hat", "diameter_mm", "gamma_ratio", "drag", "a_A", "alpha_model")
 DIRECT_KEYS = ("kappa", "beta", "alpha_hat", "memory")

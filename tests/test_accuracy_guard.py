@@ -163,7 +163,7 @@ def test_shared_predictor_is_close_to_the_full_sum(point):
         a, b = hom_launch(tau, p.speed, d_hat=bp.d_hat, seed=11, realisations=np.arange(2 * k, 2 * k + 2))
         pos.append(a * 0.12)
         vel.append(b)
-    ens = Ensemble(p, np.concatenate(pos), np.concatenate(vel), numerics=Numerics())
+    ens = Ensemble(p, np.concatenate(pos), np.concatenate(vel), numerics=Numerics(integrator="heun"))
     errors = []
     for _ in range(30):
         ens.advance(8)

@@ -52,7 +52,8 @@ def _against_reference(params, kappa, beta, pos, vel):
     dt, window = 1 / 32, 10.0
     ref = ReferenceWalkers(kappa, beta, params.alpha_hat, params.memory, pos, vel, dt=dt, window=window)
     r, v = ref.run(320)
-    ds = simulate(params, pos, vel, t_end=10.0, dt=dt, history=window, tiers="brute", bessel="exact", threads=1)
+    ds = simulate(params, pos, vel, t_end=10.0, dt=dt, history=window, tiers="brute", bessel="exact", threads=1,
+                  integrator="heun")
     assert np.max(np.abs(_final(ds) - r)) <= 1e-8
     vel_hom = np.stack([ds.vx.isel(time=-1).values, ds.vy.isel(time=-1).values], -1)
     assert np.max(np.abs(vel_hom - v)) <= 1e-8
@@ -67,7 +68,7 @@ def test_matches_plain_numpy_reference(point_c):
 def test_second_order_convergence_in_dt(point_c):
     p = point_c
     pos, vel = _encounter(p)
-    x = [_final(simulate(p, pos, vel, t_end=8.0, dt=dt, history=12.0, tiers="brute"))
+    x = [_final(simulate(p, pos, vel, t_end=8.0, dt=dt, history=12.0, tiers="brute", integrator="heun"))
          for dt in (1 / 8, 1 / 16, 1 / 32, 1 / 64)]
     d = [np.max(np.abs(x[k] - x[k + 1])) for k in range(3)]
     orders = np.log2([d[0] / d[1], d[1] / d[2]])
@@ -215,7 +216,7 @@ def test_out_of_phase_partner_force_flips_and_self_force_does_not(point_c):
 
     p = point_c
     pos, vel = nominal_launch(1.0, p.speed, r1=6.0)
-    num = Numerics(tiers="brute", bessel="exact")
+    num = Numerics(tiers="brute", bessel="exact", integrator="heun")
     out = Ensemble(p, pos[None], vel[None], numerics=num, phase=[1.0, -1.0])
     out.advance(40)  # histories that curve through the encounter
     r_now = out.state()[0]

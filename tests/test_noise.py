@@ -23,7 +23,7 @@ def _draws(keys, n_steps, n_drop):
     return out.numpy()
 
 
-@pytest.mark.parametrize("numerics", [Numerics(dt=1 / 32), Numerics(dt=1 / 8, integrator="etd5")],
+@pytest.mark.parametrize("numerics", [Numerics(dt=1 / 32, integrator="heun"), Numerics(dt=1 / 8, integrator="etd5")],
                          ids=["heun", "etd5"])
 def test_a_droplet_without_a_wave_diffuses_as_ornstein_uhlenbeck(numerics):
     """kappa r'' + r' = eta from rest: <x^2> = 2 eps [t - kappa (1 - e^(-t/kappa))]
@@ -62,12 +62,12 @@ def test_noisy_pair_matches_the_numpy_reference_fed_the_same_numbers():
     ref = ReferenceWalkers(p.kappa, p.beta, p.alpha_hat, p.memory, pos, vel, dt=dt, window=window, noise=eps,
                            draws=_draws([key], steps, 2).transpose(1, 0, 2, 3))
     r, v = ref.run(steps)
-    ens = Ensemble(p, pos, vel, numerics=Numerics(dt=dt, history=window, tiers="brute", bessel="exact"), noise=eps,
-                   noise_key=np.array([key]))
+    num = Numerics(dt=dt, history=window, tiers="brute", bessel="exact", integrator="heun")
+    ens = Ensemble(p, pos, vel, numerics=num, noise=eps, noise_key=np.array([key]))
     ens.advance(steps)
     r_hom, v_hom, _ = ens.state()
     assert np.max(np.abs(r_hom - r)) <= 1e-8 and np.max(np.abs(v_hom - v)) <= 1e-8
-    quiet = simulate(p, pos, vel, t_end=10.0, dt=dt, history=window, tiers="brute", bessel="exact")
+    quiet = simulate(p, pos, vel, t_end=10.0, dt=dt, history=window, tiers="brute", bessel="exact", integrator="heun")
     assert np.max(np.abs(quiet.x.isel(time=-1).values - r_hom[..., 0])) > 1e-3  # the noise mattered
 
 

@@ -169,7 +169,7 @@ BAD_TOML = {
                        "launch.angle_deg: 60 degree is given twice"),
     "trajectory_every": ('[[points]]\nd_hat = 0.13\ngamma_ratio = 0.88\n[output]\nsave_trajectories = true\n'
                          'trajectory_every = 0.1\n', "output.trajectory_every = 0.1 is not allowed; allowed: a positive "
-                         "multiple of run.dt = 0.0625"),
+                         "multiple of run.dt = 0.125"),
 }
 
 

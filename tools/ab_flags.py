@@ -45,7 +45,7 @@ def main(argv=None):
     copy_b = second_copy(flags_b)
     kernels = {"A": probe.VARIANTS["full"], "B": copy_b.VARIANTS["full"]}
     p, pos, vel = _launch(64)
-    rows, outs = time_probes(p, pos, vel, Numerics(dt=0.0625), kernels, repeats=args.repeats, calls=args.calls)
+    rows, outs = time_probes(p, pos, vel, Numerics(dt=0.0625, integrator="heun"), kernels, repeats=args.repeats, calls=args.calls)
     same = np.array_equal(outs["A"], outs["B"])
     for k, flags in (("A", flags_a), ("B", flags_b)):
         print(f"{k}: median {rows[k]['median_ns']:.2f} ns/term, min {rows[k]['min_ns']:.2f}  ({flags})")

@@ -107,7 +107,8 @@ def main(argv=None):
     with tempfile.TemporaryDirectory() as tmp:
         probe_b, walker_b = kernels_at(args.commit, Path(tmp))
         old_layout = "horner_pair" not in (Path(probe_b.__file__).parent / "lanes.py").read_text()
-        numerics = Numerics(dt=0.0625, tiers="brute", bessel="exact") if args.brute else Numerics(dt=0.0625)
+        numerics = Numerics(dt=0.0625, tiers="brute" if args.brute else "gauss", bessel="exact" if args.brute else "table",
+                            integrator="heun")
         structs = {args.commit: lambda q: struct_like(q, walker_b, old_layout, args.brute)}
         if args.walker:
             rows, outs = time_walkers({"this tree": walker, args.commit: walker_b}, structs, numerics,

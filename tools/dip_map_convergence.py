@@ -1,6 +1,6 @@
 """Numerics across the dip map: the map's corners (smallest and largest diameter at the smallest
 and largest beta of each drag), and the point nearest the map's step rule on its coarse side (the
-largest dt / kappa left at dt = 1/16), rerun with the same seeds at half each point's step and
+largest dt / kappa left at the scheme's own step, run.dt), rerun with the same seeds at half each point's step and
 tol = 1e-6, against data/dip_map.nc. Writes data/convergence/dip_map_corners_fine.nc and prints, per point,
 the largest |P_fine - P_map| over tau and class in units of its error (the two Wilson half-widths
 added in quadrature); exits 1 if any exceeds 2.
@@ -25,13 +25,17 @@ class: the issue's 2 sigma, with the errors the two probabilities have at the ma
 realisations (sigma_30: their Wilson half-widths; hom.analysis.paired_shift). The bound is then
 at least ~3.4 paired standard errors. A point that fails has its step halved in the preset.
 Exits 1 if any point fails. --bias-at NAME ... applies the same rule at other points of the map.
-With --integrator etd5 the rule checks the etd5 scheme at its proposed step rule (ETD_DT halved
-until dt <= ETD_MAX_DT_PER_KAPPA kappa) against itself at half the step and tol = 1e-6
-(data/convergence/dip_map_corners_bias_etd5_{map,fine}.nc).
+With --integrator NAME the rule checks that scheme at its own step rule (hom.numerics.STEP_RULES:
+its run.dt halved until dt <= its largest dt / kappa) against itself at half the step and
+tol = 1e-6: heun writes data/convergence/dip_map_corners_bias_{map,fine}.nc, etd5 (the map's own
+scheme, the default) data/convergence/dip_map_corners_bias_etd5_{map,fine}.nc.
 
-With --step-above R, what a finer step rule would change: the map's points at dt = 1/16 whose
-dt / kappa exceeds R, rerun with the map's seeds and tolerance at dt = 1/32 (only the step
+With --step-above R, what a finer step rule would change: the map's points at its run.dt whose
+dt / kappa exceeds R, rerun with the map's seeds and tolerance at half that step (only the step
 changes), against data/dip_map.nc (data/convergence/dip_map_step_above_R.nc).
+
+The files without _etd5 are the Heun-era checks, made with the engine and the map of their day
+(docs/results.md).
 
     python tools/dip_map_convergence.py [--map data/dip_map.nc] [--out data/convergence/dip_map_corners_fine.nc] [--floor | --other-seed | --bias | --step-above R]
 """
@@ -47,7 +51,7 @@ import numpy as np
 from hom import sweep
 from hom.analysis import compare_sweeps, open_sweep, paired_shift
 from hom.config import load_preset, resolve
-from hom.numerics import DEFAULT_DT, STEP_RULES, step_for
+from hom.numerics import DEFAULT_INTEGRATOR, STEP_RULES, default_dt, step_for
 from hom.plan import step_per_kappa
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -68,8 +72,8 @@ def corner_names(raw) -> list[str]:
 
 
 def edge_name(cfg) -> str:
-    """The point of the map at dt = 1/16 whose droplet relaxes fastest (largest dt / kappa)."""
-    coarse = [p for p in cfg.points if p["dt"] == DEFAULT_DT]
+    """The point of the map at its run.dt whose droplet relaxes fastest (largest dt / kappa)."""
+    coarse = [p for p in cfg.points if p["dt"] == cfg.section("run")["dt"]]
     return max(coarse, key=step_per_kappa)["name"]
 
 
@@ -98,10 +102,10 @@ def main(argv=None) -> int:
                       help=f"both numerics at {BIAS_REALISATIONS} realisations: the step's effect against the map's 2 sigma")
     mode.add_argument("--bias-at", nargs="+", metavar="NAME",
                       help="the --bias rule at the map's points NAME (data/convergence/dip_map_bias_at_NAME_{map,fine}.nc)")
-    ap.add_argument("--integrator", choices=("etd5",), default=None,
-                    help="with --bias: the etd5 scheme at its proposed step rule (hom.numerics.ETD_MAX_DT_PER_KAPPA)")
+    ap.add_argument("--integrator", choices=tuple(STEP_RULES), default=None,
+                    help="with --bias: that scheme at its own step rule (hom.numerics.STEP_RULES; default: the map's)")
     mode.add_argument("--step-above", type=float, default=None, metavar="R",
-                      help="rerun the map's points at dt = 1/16 with dt / kappa > R at dt = 1/32")
+                      help="rerun the map's points at its run.dt with dt / kappa > R at half that step")
     args = ap.parse_args(argv)
     if args.bias or args.bias_at:
         return bias_check(args.map, args.bias_at, args.integrator)
@@ -139,33 +143,35 @@ def checked_points(names: list[str] | None = None):
 def refine(raw) -> None:
     """Halve every point's step and tighten the history tolerance, in place."""
     for p in raw["points"]:
-        p["dt"] = p.get("dt", raw["run"].get("dt", DEFAULT_DT)) / 2.0
+        p["dt"] = p.get("dt", raw["run"].get("dt") or default_dt(raw["run"].get("integrator", DEFAULT_INTEGRATOR))) / 2.0
     raw["title"] = "hom: the dip map's corners and its step rule's edge at half their step, tol = 1e-6"
     raw["run"]["tol"] = FINE_TOL
 
 
-def etd_steps(raw) -> None:
-    """The etd5 scheme with its proposed step rule at every point, in place (--integrator etd5)."""
+def scheme_steps(raw, integrator: str) -> None:
+    """The scheme ``integrator`` with its own step rule at every point, in place (--integrator)."""
     kappas = {p["name"]: min(p["droplet_kappa"]) for p in resolve(copy.deepcopy(raw)).points}
-    raw["run"]["integrator"] = "etd5"
-    base, rule = STEP_RULES["etd5"]
+    raw["run"]["integrator"] = integrator
+    raw["run"].pop("dt", None)
     for p in raw["points"]:
-        p["dt"] = step_for(kappas[p["name"]], base, per_kappa=rule)
+        p["dt"] = step_for(kappas[p["name"]], integrator)
 
 
 def bias_check(map_path: Path, names: list[str] | None = None, integrator: str | None = None) -> int:
     """The --bias rule (module docstring): both numerics at BIAS_REALISATIONS, paired; at the
     nine checked points, or at the map's points ``names`` (--bias-at); with ``integrator`` =
-    "etd5", that scheme at its proposed step rule against itself at half the step."""
+    "heun" or "etd5", that scheme at its own step rule against itself at half the step (default:
+    the map preset's scheme, as written)."""
     raw, checked = checked_points(names)
     if names is None:
         stem, where = "dip_map_corners_bias", "the dip map's corners and its step rule's edge"
     else:
         stem = "dip_map_bias_at_" + re.sub(r"[^0-9A-Za-z]+", "_", "_".join(names))
         where = "the dip map at " + "; ".join(checked)
-    if integrator == "etd5":
-        etd_steps(raw)
-        stem, where = stem + "_etd5", where + " with the etd5 scheme at its proposed step"
+    if integrator is not None:
+        scheme_steps(raw, integrator)
+    if (integrator or raw["run"].get("integrator", DEFAULT_INTEGRATOR)) == "etd5":
+        stem, where = stem + "_etd5", where + " with the etd5 scheme at its step rule"
     map_realisations = int(open_sweep(map_path).sizes["realisation"])
     raw["run"]["realisations"] = BIAS_REALISATIONS
     runs = {}
@@ -183,9 +189,11 @@ def step_above(map_path: Path, ratio: float, out: Path | None) -> int:
     """The --step-above rerun (module docstring); prints the comparison table."""
     preset = load_preset("dip_map")
     raw = copy.deepcopy(preset.data["raw"])
-    names = [p["name"] for p in preset.points if p["dt"] == DEFAULT_DT and step_per_kappa(p) > ratio]
-    raw["points"] = [dict(p, dt=DEFAULT_DT / 2.0) for p in raw["points"] if p["name"] in names]
-    raw["title"] = f"hom: the dip map's points above dt = {ratio:g} kappa at dt = 1/16, rerun at 1/32"
+    base = preset.section("run")["dt"]
+    names = [p["name"] for p in preset.points if p["dt"] == base and step_per_kappa(p) > ratio]
+    raw["points"] = [dict(p, dt=base / 2.0) for p in raw["points"] if p["name"] in names]
+    raw["title"] = (f"hom: the dip map's points above dt = {ratio:g} kappa at dt = 1/{round(1 / base)}, "
+                    f"rerun at 1/{round(2 / base)}")
     out = out or ROOT / "data" / "convergence" / f"dip_map_step_above_{ratio:g}.nc"
     finer = open_sweep(sweep.run_sweep(resolve(raw), out, resume=True, progress=True))
     report(open_sweep(map_path), finer, names)

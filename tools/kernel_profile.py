@@ -21,7 +21,6 @@ symbol lookup) less its offset in the object file gives where the file's code li
 import argparse
 import bisect
 import collections
-import dataclasses
 import json
 import re
 import shutil
@@ -52,7 +51,7 @@ def child(repeats: int, info: Path) -> None:
     bench = bench_defaults()
     init_warp("cpu")
     p, pos, vel = _launch(bench.trajectories)
-    numerics = dataclasses.replace(Numerics(), tiers="gauss", bessel="table")
+    numerics = Numerics(tiers="gauss", bessel="table", integrator="heun")  # advance_heun is what it hooks
     for _ in range(repeats):
         Ensemble(p, pos, vel, numerics=numerics, device="cpu").advance(bench.steps)
     module_exec = next(iter(walker.advance_heun.module.execs.values()))

@@ -1,7 +1,9 @@
 """Write the convergence configs of data/convergence/ (README, Numerics): points C and F with the
 presets' constants, 40 realisations x 19 tau, paired (one seed), varying one setting at a time:
 the quadrature tolerance (the loosest tol that changes no class probability beyond
-its error becomes the default) and the time step.
+its error becomes the default) and the time step (halved from the default scheme's). The dip
+map's heavy corner and the paper preset (90 realisations) are run with the default scheme at its
+step and half of it, and with Heun's at 1/16 and 1/32.
 
     python tools/make_convergence.py     # then run each: python -m hom.sweep data/convergence/NAME.toml
 """
@@ -11,13 +13,20 @@ import argparse
 import pathlib
 import tomllib
 
+from hom.numerics import DEFAULT_DT
+
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 TOLS = {"tol2e-7": 2e-7, "tol1e-6": 1e-6, "tol1e-5": 1e-5, "tol1e-4": 1e-4}
-DTS = {"dt32": 1.0 / 32.0}
+DTS = {f"dt{round(2 / DEFAULT_DT)}": DEFAULT_DT / 2.0}
+#: Heun's scheme at its own step and half of it (the scheme comparisons)
+HEUN_RUNS = {"heun16": {"integrator": "heun", "dt": 1.0 / 16.0}, "heun32": {"integrator": "heun", "dt": 1.0 / 32.0}}
 #: The dip map's corner C = 0.17, d = 1.0 mm, beta = 3 at tau = 0.95 (120 realisations), where the
-#: step and the tolerance are varied one at a time: its map settings, dt / 2, tol / 100.
+#: step and the tolerance are varied one at a time: its map settings, dt / 2, tol / 100; and Heun's.
 CORNER = "C=0.17 d=1.00 beta=3.00"
-CORNER_RUNS = {"corner_base": {}, "corner_dt32": {"dt": 1.0 / 32.0}, "corner_tol1e-6": {"tol": 1e-6}}
+CORNER_RUNS = {"corner_base": {}, **{f"corner_{k}": {"dt": v} for k, v in DTS.items()}, "corner_tol1e-6": {"tol": 1e-6},
+               **{f"corner_{k}": v for k, v in HEUN_RUNS.items()}}
+#: The paper preset at the default scheme's step halved, and with Heun's (the preset itself is data/paper.nc)
+PAPER_RUNS = {**{f"paper_{k}": {"dt": v} for k, v in DTS.items()}, **{f"paper_{k}": v for k, v in HEUN_RUNS.items()}}
 
 
 def point_of(letter):
@@ -44,8 +53,20 @@ def corner_config(name, run_extra):
     p = next(p for p in dip_map["points"] if p["name"] == CORNER)
     lines = [f'title = "convergence {CORNER} tau 0.95 {name}"', "seed = 5", *point_lines(p),
              "[tau]", "values = [0.954930]", "[run]", "realisations = 120", "t_end = 250.0",
-             *[f"{k} = {v!r}" for k, v in run_extra.items()], "[output]", "chunk_size = 30", ""]
+             *[f"{k} = {v!r}" if not isinstance(v, str) else f'{k} = "{v}"' for k, v in run_extra.items()],
+             "[output]", "chunk_size = 30", ""]
     return "\n".join(lines)
+
+
+def paper_config(name, run_extra):
+    """The paper preset (its text, so its comments stay) with ``run_extra`` added to [run]."""
+    head = ["# The paper preset, one setting changed at a time (docs/numerics.md; tools/convergence_table.py).",
+            f'title = "convergence paper {name.removeprefix("paper_")}"']
+    lines = (ROOT / "data" / "presets" / "paper.toml").read_text().splitlines()
+    body = [line for line in lines if not line.startswith(("#", "title ="))]
+    at = next(k for k, line in enumerate(body) if line.startswith("t_end")) + 1
+    body[at:at] = [f"{k} = {v!r}" if not isinstance(v, str) else f'{k} = "{v}"' for k, v in run_extra.items()]
+    return "\n".join(head + body) + "\n"
 
 
 def main():
@@ -59,6 +80,8 @@ def main():
             (out / f"{letter}_{name}.toml").write_text(config(letter, name, {"dt": dt}))
     for name, extra in CORNER_RUNS.items():
         (out / f"{name}.toml").write_text(corner_config(name, extra))
+    for name, extra in PAPER_RUNS.items():
+        (out / f"{name}.toml").write_text(paper_config(name, extra))
     print(f"wrote {len(list(out.glob('*.toml')))} configs in {out}")
 
 

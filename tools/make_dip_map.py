@@ -5,14 +5,15 @@ Both drags of the paper (C = 0.17, 0.33), diameters 0.6 to 1.0 mm in 9 steps, an
 walker covers 2 r_1 by t = 250) to beta = 25 (above the paper's "chasing or uncorrelated"
 beta = 20); the paper's six points A-F are added on their own curves with their own Gamma.
 a_A = 1.7 (the calibration), the growth-rate alpha, the paper's 19 tau, 30 realisations.
-Points whose droplet relaxes faster than 5 steps of 1/16 (kappa < 0.3125) get the finer step of
-hom.numerics.step_for: the map's paired checks failed at dt = 0.43 and 0.248 kappa.
+Each point's step is its scheme's rule, hom.numerics.step_for: for etd5, 1/8 halved until it is
+at most 0.37 kappa (the rule the map's nine checked points passed, docs/numerics.md).
 
     python tools/make_dip_map.py
-    python tools/make_dip_map.py --integrator etd5 --out FILE   # the same map for the etd5 scheme
+    python tools/make_dip_map.py --integrator heun --out FILE   # the same map for Heun's scheme
 
-With --integrator etd5 the map is written for the order-5 scheme instead (run.integrator =
-"etd5", run.dt = 1/8, and each point's step from its own rule, hom.numerics.ETD_MAX_DT_PER_KAPPA).
+With --integrator heun the map is written for Heun's scheme instead (run.integrator = "heun",
+run.dt = 1/16, each point's step from Heun's rule, hom.numerics.MAX_DT_PER_KAPPA = 0.2 kappa:
+the map's paired checks failed for Heun at dt = 0.43 and 0.248 kappa).
 """
 
 import argparse
@@ -23,7 +24,7 @@ import pathlib
 import numpy as np
 
 from hom.paper import PAPER_POINTS
-from hom.numerics import STEP_RULES, step_for
+from hom.numerics import DEFAULT_INTEGRATOR, STEP_RULES, step_for
 from hom.params import CALIBRATED_A_A, from_bath
 
 PRESET = pathlib.Path(__file__).resolve().parents[1] / "data" / "presets" / "dip_map.toml"
@@ -42,23 +43,22 @@ def gamma_for_beta(diameter, drag, beta):
     return 1.0 - (1.0 - g0) * math.sqrt(b0 / beta)
 
 
-def step_lines(diameter, gamma, drag, a_A=CALIBRATED_A_A, integrator="heun") -> list[str]:
+def step_lines(diameter, gamma, drag, a_A=CALIBRATED_A_A, integrator=DEFAULT_INTEGRATOR) -> list[str]:
     """A point's ``dt = ...`` line where hom.numerics.step_for gives it a finer step than
     run.dt (none elsewhere); gamma as the preset writes it, so the step is the written point's."""
     base, rule = STEP_RULES[integrator]
-    dt = step_for(from_bath(diameter_mm=diameter, gamma_ratio=gamma, drag=drag, a_A=a_A).params.kappa, base,
-                  per_kappa=rule)
+    dt = step_for(from_bath(diameter_mm=diameter, gamma_ratio=gamma, drag=drag, a_A=a_A).params.kappa, integrator)
     return [f"dt = {dt:g}   # 1/{round(1 / dt)}: kappa < {base / rule:g}"] if dt != base else []
 
 
-def point(name, diameter, gamma, drag, integrator="heun"):
+def point(name, diameter, gamma, drag, integrator=DEFAULT_INTEGRATOR):
     gamma = float(f"{gamma:.6g}")
     step = step_lines(diameter, gamma, drag, integrator=integrator)
     return ["[[points]]", f'name = "{name}"', f"diameter_mm = {diameter:g}", f"gamma_ratio = {gamma:.6g}",
             f"drag = {drag}", f"a_A = {CALIBRATED_A_A}", 'alpha_model = "growth_rate"', *step, ""]
 
 
-def main(integrator: str = "heun", out: pathlib.Path = PRESET):
+def main(integrator: str = DEFAULT_INTEGRATOR, out: pathlib.Path = PRESET):
     betas = np.geomspace(*BETA_RANGE, FORCINGS)
     lines = [f"# {line}" if line else "#" for line in __doc__.strip().splitlines()[:9]]
     lines += ["# Written by tools/make_dip_map.py.", 'title = "hom: the dip map of the bath parameter plane"',
@@ -73,7 +73,7 @@ def main(integrator: str = "heun", out: pathlib.Path = PRESET):
         lines += point(letter, pt["diameter_mm"], pt["gamma_ratio"], drag, integrator)
     lines += ["[tau]", "start = 0.0", "stop = 2.864788975654116   # 18 / 2 pi lambda_F", "count = 19", "",
               "[run]", "realisations = 30", "t_end = 250.0",
-              *([f'integrator = "{integrator}"', f"dt = {STEP_RULES[integrator][0]:g}"] if integrator != "heun" else []),
+              *([f'integrator = "{integrator}"'] if integrator != DEFAULT_INTEGRATOR else []),
               "", "[output]", "chunk_size = 30", ""]
     out.write_text("\n".join(lines))
     print(f"wrote {out}: {sum(1 for x in lines if x == '[[points]]')} points")
@@ -81,9 +81,10 @@ def main(integrator: str = "heun", out: pathlib.Path = PRESET):
 
 if __name__ == "__main__":
     ap = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
-    ap.add_argument("--integrator", choices=tuple(STEP_RULES), default="heun", help="the scheme the map is written for")
+    ap.add_argument("--integrator", choices=tuple(STEP_RULES), default=DEFAULT_INTEGRATOR,
+                    help="the scheme the map is written for")
     ap.add_argument("--out", type=pathlib.Path, default=None, help=f"where to write it (default: {PRESET.name})")
     args = ap.parse_args()
-    if args.integrator != "heun" and args.out is None:
-        ap.error("--integrator etd5 needs --out (the shipped preset is Heun's)")
+    if args.integrator != DEFAULT_INTEGRATOR and args.out is None:
+        ap.error(f"--integrator {args.integrator} needs --out (the shipped preset is {DEFAULT_INTEGRATOR}'s)")
     main(args.integrator, args.out or PRESET)

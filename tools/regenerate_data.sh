@@ -6,6 +6,10 @@
 # memory go to data/regenerate.log.
 #
 #     bash tools/regenerate_data.sh [NAME ...]     (names: only those sweeps, e.g. paper point_b)
+#
+# Then the dip map's dips table (data/dip_map_dips.nc) and the approach-noise jitter
+# (data/noise_jitter.nc). The step-rule checks of tools/dip_map_convergence.py
+# (data/convergence/dip_map_*) are not rerun here.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PY=${PY:-.venv/bin/python}
@@ -47,4 +51,12 @@ if [ ${#only[@]} -eq 0 ] || [[ " ${only[*]} " =~ " point_b " ]]; then
   [ -f data/point_b/.done ] || { /usr/bin/time -f "point_b: wall %e s" -a -o "$LOG" "$PY" tools/point_b_experiments.py && touch data/point_b/.done; }
 fi
 sweep dip_map --preset dip_map
+if [ ${#only[@]} -eq 0 ] || [[ " ${only[*]} " =~ " dip_map_dips " ]]; then
+  [ -f data/dip_map_dips.nc.done ] || { "$PY" -m hom summary data/dip_map.nc --dips data/dip_map_dips.nc > /dev/null \
+    && touch data/dip_map_dips.nc.done; }
+fi
+if [ ${#only[@]} -eq 0 ] || [[ " ${only[*]} " =~ " noise_jitter " ]]; then
+  [ -f data/noise_jitter.nc.done ] || { /usr/bin/time -f "noise_jitter: wall %e s" -a -o "$LOG" \
+    "$PY" tools/make_noise_jitter.py && touch data/noise_jitter.nc.done; }
+fi
 echo "# $(date -u +%FT%TZ) done" >> "$LOG"
