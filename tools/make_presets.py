@@ -18,6 +18,7 @@ import numpy as np
 
 from hom import calibration
 from hom.analysis import open_sweep
+from hom.numerics import step_for
 from hom.paper import PAPER_POINTS
 from hom.params import from_bath
 from make_dip_map import step_lines
@@ -137,6 +138,7 @@ def main(coarse_path, final_path):
                           f"gamma_ratio = {g:.6f}", f"drag = {drag}", f"a_A = {a_A!r}",
                           *step_lines(d, float(f"{g:.6f}"), drag, a_A), ""]
     write("parameter_space", lines + TAU + run_block(30))
+    parallel_dt = step_for(min(PARALLEL_KAPPA))  # a grid has one step for all its points
     write("parallel", ["# Parallel-walker experiment (the grey region of the paper's beta-kappa figure): two walkers",
                        "# start side by side, 1.2 lambda_F apart, walking in parallel at the free speed, with",
                        "# alpha_hat = 0 (as in Valani & Slim). A (kappa, beta) 'unbinds' when the pair ends uncorrelated.",
@@ -144,7 +146,8 @@ def main(coarse_path, final_path):
                        'title = "hom: parallel walkers on a kappa x beta grid, alpha_hat = 0"', "seed = 1",
                        'experiment = "parallel"', "", "[grid]", f"kappa = {PARALLEL_KAPPA}", f"beta = {PARALLEL_BETA}",
                        "alpha_hat = 0.0", "memory = 6.0", "d_hat_jitter = 0.19", "", "[tau]", "values = [0.0]", "",
-                       "[launch]", "separation = 1.2", "", "[run]", "realisations = 4", "t_end = 250.0", "",
+                       "[launch]", "separation = 1.2", "", "[run]", "realisations = 4", "t_end = 250.0",
+                       f"dt = {parallel_dt:g}   # the grid's lightest droplet: step_for(kappa = {min(PARALLEL_KAPPA):g})", "",
                        "[output]", "chunk_size = 4", ""])
 
 
