@@ -45,9 +45,12 @@ def gamma_for_beta(diameter, drag, beta):
 
 def step_lines(diameter, gamma, drag, a_A=CALIBRATED_A_A, integrator=DEFAULT_INTEGRATOR) -> list[str]:
     """A point's ``dt = ...`` line where hom.numerics.step_for gives it a finer step than
-    run.dt (none elsewhere); gamma as the preset writes it, so the step is the written point's."""
+    run.dt (none elsewhere); gamma as the preset writes it, so the step is the written point's.
+    ``diameter``: one, or each droplet's (the step is the faster-relaxing droplet's)."""
     base, rule = STEP_RULES[integrator]
-    dt = step_for(from_bath(diameter_mm=diameter, gamma_ratio=gamma, drag=drag, a_A=a_A).params.kappa, integrator)
+    kappa = min(from_bath(diameter_mm=d, gamma_ratio=gamma, drag=drag, a_A=a_A).params.kappa
+                for d in np.atleast_1d(diameter))
+    dt = step_for(kappa, integrator)
     return [f"dt = {dt:g}   # 1/{round(1 / dt)}: kappa < {base / rule:g}"] if dt != base else []
 
 

@@ -107,7 +107,8 @@ def main(coarse_path, final_path):
             size = f"{d1}" if ratio == 1.0 else f"[{d1}, {round(d1 * ratio, 6)}]"
             dist += ["[[points]]", f'name = "{letter} d2/d1={ratio:g}"', f"diameter_mm = {size}",
                      f"gamma_ratio = {pt['gamma_ratio']}", f"drag = {drags[letter]}", f"a_A = {a_A!r}",
-                     'alpha_model = "growth_rate"', ""]
+                     'alpha_model = "growth_rate"',
+                     *step_lines([d1, round(d1 * ratio, 6)], pt["gamma_ratio"], drags[letter], a_A), ""]
     write("distinguishability", dist + ["[tau]  # the paper's 19 tau and as many below zero (droplet 2 starting farther out),",
                                         "# where a faster droplet 2 meets droplet 1 at the crossing",
                                         "start = -2.864788975654116", "stop = 2.864788975654116", "count = 37", ""]
@@ -121,7 +122,8 @@ def main(coarse_path, final_path):
             d1 = pt["diameter_mm"]
             wide += ["[[points]]", f'name = "{letter} d2/d1={ratio:g}"', f"diameter_mm = [{d1}, {round(d1 * ratio, 6)}]",
                      f"gamma_ratio = {pt['gamma_ratio']}", f"drag = {drags[letter]}", f"a_A = {a_A!r}",
-                     'alpha_model = "growth_rate"', ""]
+                     'alpha_model = "growth_rate"',
+                     *step_lines([d1, round(d1 * ratio, 6)], pt["gamma_ratio"], drags[letter], a_A), ""]
     write("distinguishability_wide", wide + ["[tau]", "start = -12.095775", "stop = 2.864789", "count = 48", ""]
           + run_block(20, 20))
     lines = ["# Points along the paper's bath curves for its parameter-space figure (beta-kappa plane):",
