@@ -24,9 +24,10 @@ from hom.paper import PAPER_POINTS
 from hom.params import CALIBRATED_A_A, from_bath
 
 FINE = 1.0 / 128.0
-#: The map's corners: the lightest droplet (kappa 0.145, its step 1/64) and the heaviest.
-MAP_CORNERS = {"C=0.33 d=0.60 beta=25": dict(diameter_mm=0.6, drag=0.33, beta=25.0, dt=1 / 64),
-               "C=0.17 d=1.00 beta=3": dict(diameter_mm=1.0, drag=0.17, beta=3.0, dt=1 / 16)}
+#: The map's corners: the lightest droplet (kappa 0.145) and the heaviest, each at its step by
+#: Heun's rule and by the etd5 rule (hom.numerics.step_for).
+MAP_CORNERS = {"C=0.33 d=0.60 beta=25": dict(diameter_mm=0.6, drag=0.33, beta=25.0, dts=(1 / 64, 1 / 32)),
+               "C=0.17 d=1.00 beta=3": dict(diameter_mm=1.0, drag=0.17, beta=3.0, dts=(1 / 16, 1 / 8))}
 PAPER_DRAGS = {"A": 0.33, "B": 0.17, "C": 0.17, "D": 0.17, "E": 0.33, "F": 0.33}
 
 
@@ -124,20 +125,20 @@ def _worst(name: str, dt: float) -> tuple[float, float]:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("dt", [1 / 16, 1 / 32])
+@pytest.mark.parametrize("dt", [1 / 8, 1 / 16, 1 / 32])
 @pytest.mark.parametrize("name", list(PAPER_POINTS))
 def test_gauss_rule_is_as_accurate_as_the_tiers_through_encounters(name, dt):
-    """At A-F, at the step the paper's points run at and at half of it."""
+    """At A-F, at the steps the paper's points run at (1/8 for etd5, 1/16 for Heun) and 1/32."""
     gauss, tiers = _worst(name, dt)
     print(f"\n{name} dt 1/{round(1 / dt)}: worst error gauss {gauss:.2e}, tiers {tiers:.2e}")
     assert gauss <= tiers and gauss <= 1e-3, (name, gauss, tiers)
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", list(MAP_CORNERS))
-def test_gauss_rule_is_as_accurate_as_the_tiers_at_the_map_corners(name):
-    gauss, tiers = _worst(name, MAP_CORNERS[name]["dt"])
-    print(f"\n{name}: worst error gauss {gauss:.2e}, tiers {tiers:.2e}")
+@pytest.mark.parametrize("name, dt", [(name, dt) for name, v in MAP_CORNERS.items() for dt in v["dts"]])
+def test_gauss_rule_is_as_accurate_as_the_tiers_at_the_map_corners(name, dt):
+    gauss, tiers = _worst(name, dt)
+    print(f"\n{name} dt 1/{round(1 / dt)}: worst error gauss {gauss:.2e}, tiers {tiers:.2e}")
     assert gauss <= tiers and gauss <= 1e-3, (name, gauss, tiers)
 
 

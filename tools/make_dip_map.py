@@ -51,7 +51,7 @@ def step_lines(diameter, gamma, drag, a_A=CALIBRATED_A_A, integrator=DEFAULT_INT
     kappa = min(from_bath(diameter_mm=d, gamma_ratio=gamma, drag=drag, a_A=a_A).params.kappa
                 for d in np.atleast_1d(diameter))
     dt = step_for(kappa, integrator)
-    return [f"dt = {dt:g}   # 1/{round(1 / dt)}: kappa < {base / rule:g}"] if dt != base else []
+    return [f"dt = {dt:g}   # 1/{round(1 / dt)}: kappa < {2 * dt / rule:g}"] if dt != base else []
 
 
 def point(name, diameter, gamma, drag, integrator=DEFAULT_INTEGRATOR):
