@@ -19,9 +19,9 @@
 # The paper measured six points (A–F). Preset `dip_map` covers the bath's parameter plane: both
 # drags C = 0.17 and 0.33, droplet diameters 0.6–1.0 mm, and along each (C, diameter) curve ten
 # forcings Γ/Γ_F from β = 3 to β = 25, with A–F on their own curves; 19 τ, 30 realisations each.
-# The 43 points whose droplet relaxes fastest (κ < 0.3125, all at C = 0.33) run at dt = 1/32, the
-# lightest (κ = 0.145) at 1/64, the others at 1/16 (the dataset's coordinate `dt`): the step is at
-# most κ/5, which the paired 120-run checks support (docs, "Numerics across the map").
+# The 49 points whose droplet relaxes fastest (κ < 0.338, all at C = 0.33) run at dt = 1/16, the
+# 3 lightest (κ < 0.169) at 1/32, the others at 1/8 (the dataset's coordinate `dt`): the order-5
+# scheme's step is at most 0.37 κ, which the paired 120-run checks support (docs, "Numerics").
 # For every point: its significant dips with their errors (`hom.dips`: a detector calibrated on
 # dip-free curves), the visibility of the most visible one, how many there are, which family
 # fills it, and the paper's own statistic, the families above 20 % at some τ.

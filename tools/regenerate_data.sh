@@ -48,7 +48,13 @@ for cfg in data/convergence/*.toml; do
   sweep "convergence/$(basename "$cfg" .toml)" "$cfg"
 done
 if [ ${#only[@]} -eq 0 ] || [[ " ${only[*]} " =~ " point_b " ]]; then
-  [ -f data/point_b/.done ] || { /usr/bin/time -f "point_b: wall %e s" -a -o "$LOG" "$PY" tools/point_b_experiments.py && touch data/point_b/.done; }
+  if [ ! -f data/point_b/.done ]; then
+    # the tool keeps any finished file, so the last regeneration's are removed first (once:
+    # .started marks a run in progress, whose finished files a rerun keeps)
+    [ -f data/point_b/.started ] || { rm -f data/point_b/*.nc data/point_b/windows.json; touch data/point_b/.started; }
+    /usr/bin/time -f "point_b: wall %e s" -a -o "$LOG" "$PY" tools/point_b_experiments.py
+    touch data/point_b/.done && rm -f data/point_b/.started
+  fi
 fi
 sweep dip_map --preset dip_map
 if [ ${#only[@]} -eq 0 ] || [[ " ${only[*]} " =~ " dip_map_dips " ]]; then
