@@ -88,7 +88,8 @@ BESSEL = ("table", "exact")
 class Numerics:
     """Integration settings.
 
-    dt: time step [T_F M_e] (None: the scheme's own, :func:`default_dt`). history: memory window W [T_F M_e] (the most any rule reads).
+    dt: time step [T_F M_e] (None: the scheme's own, :func:`default_dt`). history: memory
+    window W [T_F M_e] (the most any rule reads).
     tiers: "gauss" (Gauss-Legendre panels on fixed lags, hom.lagrule), or a reference rule on
     the step grid: "auto" (Gregory tiers, coarser for older lags, chosen by ``tol``), "brute"
     (every step), or an explicit tuple of (start z [T_F M_e], stride [steps]). tol: target

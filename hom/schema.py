@@ -141,8 +141,9 @@ POINT: dict[str, Key] = {
     "d_hat_jitter": Key(_NUM, None, "1", "(0, 1]", "direct points: jitter disk diameter / lambda_F "
                         "(default 0.19)", 0.0, 1.0),
     "dt": Key(_NUM, None, "T_F M_e", _interval(numerics.DT_RANGE, "(]"), _words("dt") + " (default run.dt; "
-              "a note when it exceeds its scheme's rule, " + ", ".join(
-              f"{rule:g} kappa for {name}" for name, (_, rule) in numerics.STEP_RULES.items()) + "; see the numerics page)", *numerics.DT_RANGE),
+              "a note when it exceeds its scheme's rule, " + ", ".join(f"{rule:g} kappa for {name}" for name, (_, rule)
+                                                                      in numerics.STEP_RULES.items())
+              + "; see the numerics page)", *numerics.DT_RANGE),
 }
 BATH_KEYS = ("d_hat", "diameter_mm", "gamma_ratio", "drag", "a_A", "alpha_model")
 DIRECT_KEYS = ("kappa", "beta", "alpha_hat", "memory")

@@ -51,7 +51,7 @@ import numpy as np
 from hom import sweep
 from hom.analysis import compare_sweeps, open_sweep, paired_shift
 from hom.config import load_preset, resolve
-from hom.numerics import DEFAULT_INTEGRATOR, STEP_RULES, default_dt, step_for
+from hom.numerics import DEFAULT_INTEGRATOR, STEP_RULES, step_for
 from hom.plan import step_per_kappa
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -142,8 +142,9 @@ def checked_points(names: list[str] | None = None):
 
 def refine(raw) -> None:
     """Halve every point's step and tighten the history tolerance, in place."""
+    steps = {p["name"]: p["dt"] for p in resolve(copy.deepcopy(raw)).points}
     for p in raw["points"]:
-        p["dt"] = p.get("dt", raw["run"].get("dt") or default_dt(raw["run"].get("integrator", DEFAULT_INTEGRATOR))) / 2.0
+        p["dt"] = steps[p["name"]] / 2.0
     raw["title"] = "hom: the dip map's corners and its step rule's edge at half their step, tol = 1e-6"
     raw["run"]["tol"] = FINE_TOL
 
@@ -170,7 +171,7 @@ def bias_check(map_path: Path, names: list[str] | None = None, integrator: str |
         where = "the dip map at " + "; ".join(checked)
     if integrator is not None:
         scheme_steps(raw, integrator)
-    if (integrator or raw["run"].get("integrator", DEFAULT_INTEGRATOR)) == "etd5":
+    if raw["run"].get("integrator", DEFAULT_INTEGRATOR) == "etd5":
         stem, where = stem + "_etd5", where + " with the etd5 scheme at its step rule"
     map_realisations = int(open_sweep(map_path).sizes["realisation"])
     raw["run"]["realisations"] = BIAS_REALISATIONS

@@ -34,16 +34,20 @@ def point_of(letter):
     return next(p for p in paper["points"] if p["name"] == letter)
 
 
+def toml_lines(table: dict) -> list[str]:
+    """``key = value`` lines of a flat table (strings quoted, numbers as Python writes them)."""
+    return [f'{k} = "{v}"' if isinstance(v, str) else f"{k} = {v!r}" for k, v in table.items()]
+
+
 def point_lines(p) -> list[str]:
     """A preset point's table (its bath keys as given there)."""
-    return ["[[points]]"] + [f"{k} = {v!r}" if not isinstance(v, str) else f'{k} = "{v}"' for k, v in p.items()
-                             if k != "dt"]
+    return ["[[points]]"] + toml_lines({k: v for k, v in p.items() if k != "dt"})
 
 
 def config(letter, name, run_extra):
     lines = [f'title = "convergence {letter} {name}"', "seed = 5", *point_lines(point_of(letter)),
              "[tau]", "start = 0.0", "stop = 2.864788975654116", "count = 19",
-             "[run]", "realisations = 40", "t_end = 250.0", *[f"{k} = {v!r}" for k, v in run_extra.items()],
+             "[run]", "realisations = 40", "t_end = 250.0", *toml_lines(run_extra),
              "[output]", "chunk_size = 20", ""]
     return "\n".join(lines)
 
@@ -53,8 +57,7 @@ def corner_config(name, run_extra):
     p = next(p for p in dip_map["points"] if p["name"] == CORNER)
     lines = [f'title = "convergence {CORNER} tau 0.95 {name}"', "seed = 5", *point_lines(p),
              "[tau]", "values = [0.954930]", "[run]", "realisations = 120", "t_end = 250.0",
-             *[f"{k} = {v!r}" if not isinstance(v, str) else f'{k} = "{v}"' for k, v in run_extra.items()],
-             "[output]", "chunk_size = 30", ""]
+             *toml_lines(run_extra), "[output]", "chunk_size = 30", ""]
     return "\n".join(lines)
 
 
@@ -65,7 +68,7 @@ def paper_config(name, run_extra):
     lines = (ROOT / "data" / "presets" / "paper.toml").read_text().splitlines()
     body = [line for line in lines if not line.startswith(("#", "title ="))]
     at = next(k for k, line in enumerate(body) if line.startswith("t_end")) + 1
-    body[at:at] = [f"{k} = {v!r}" if not isinstance(v, str) else f'{k} = "{v}"' for k, v in run_extra.items()]
+    body[at:at] = toml_lines(run_extra)
     return "\n".join(head + body) + "\n"
 
 
